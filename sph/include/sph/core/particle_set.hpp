@@ -1,0 +1,60 @@
+#pragma once
+/// A set of particles stored as a structure of arrays: one contiguous std::vector per field.
+///
+/// A simulation holds several sets (soil, water, walls, rigid bodies); each is one ParticleSet with
+/// its own name. Fields that a set does not need stay empty-sized only if the set never resizes them;
+/// `resize` sizes every field so that indices are always valid.
+#include <sph/core/types.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sph {
+
+template <int Dim>
+class ParticleSet {
+ public:
+  static_assert(Dim >= 1 && Dim <= 3, "ParticleSet supports 1, 2 and 3 dimensions");
+  static constexpr int dim = Dim;
+
+  explicit ParticleSet(std::string name = "particles") : name_(std::move(name)) {}
+
+  const std::string& name() const { return name_; }
+  Index size() const { return static_cast<Index>(x.size()); }
+  bool empty() const { return x.empty(); }
+
+  /// Resize every field to n particles; new particles are zero-initialised.
+  void resize(Index n) {
+    const auto un = static_cast<std::size_t>(n);
+    x.resize(un, Vec<Dim>::Zero());
+    v.resize(un, Vec<Dim>::Zero());
+    mass.resize(un, 0.0);
+    rho.resize(un, 0.0);
+    pressure.resize(un, 0.0);
+    stress.resize(un, Tensor3::Zero());
+  }
+
+  /// Append one particle at position `pos` with mass `m` and density `density`; returns its index.
+  Index add(const Vec<Dim>& pos, Real m, Real density) {
+    const Index i = size();
+    resize(i + 1);
+    x[static_cast<std::size_t>(i)] = pos;
+    mass[static_cast<std::size_t>(i)] = m;
+    rho[static_cast<std::size_t>(i)] = density;
+    return i;
+  }
+
+  // Fields (public: the harness and writers read them by name; physics functors write them).
+  std::vector<Vec<Dim>> x;         ///< position [m]
+  std::vector<Vec<Dim>> v;         ///< velocity [m/s]
+  std::vector<Real> mass;          ///< mass [kg] (per unit length in 2-D, per unit area in 1-D)
+  std::vector<Real> rho;           ///< density [kg/m^3]
+  std::vector<Real> pressure;      ///< pressure [Pa], compression positive
+  std::vector<Tensor3> stress;     ///< Cauchy stress [Pa], tension positive, 3x3 also in 2-D
+
+ private:
+  std::string name_;
+};
+
+}  // namespace sph

@@ -1,0 +1,58 @@
+#pragma once
+/// Uniform cell-linked list: bins the particles of one set into cubic cells at least as wide as the
+/// search radius, then builds CSR neighbour lists for any set of query points against it in O(N).
+///
+/// Several sets may search each other (water in soil, fluid against walls): build a CellList over the
+/// source set once per step, and call `build_neighbors` with each destination set's positions.
+/// Reference for the method: Hockney R.W. & Eastwood J.W. (1988), Computer Simulation Using Particles,
+/// section 8-4 (chaining mesh); CSR layout as in Cabana's neighbour lists.
+#include <sph/core/types.hpp>
+#include <sph/neighbors/domain.hpp>
+#include <sph/neighbors/neighbor_list.hpp>
+
+#include <array>
+#include <vector>
+
+namespace sph {
+
+template <int Dim>
+class CellList {
+ public:
+  /// Bin `positions` into cells of width >= `radius` covering `domain`. Points outside a non-periodic
+  /// axis of the domain are clamped into the boundary cell (they are still found, only less efficiently);
+  /// detecting particles that leave the domain is the integrator's job.
+  CellList(const Domain<Dim>& domain, Real radius, const std::vector<Vec<Dim>>& positions);
+
+  /// Neighbours among the binned points of every query point (r < radius, minimum image).
+  NeighborList build_neighbors(const std::vector<Vec<Dim>>& queries) const;
+
+  Real radius() const { return radius_; }
+  const std::array<Index, Dim>& cells_per_axis() const { return ncell_; }
+  Index num_cells() const { return static_cast<Index>(cell_start_.size()) - 1; }
+  /// Source ids in cell order: cell c holds sorted_ids()[cell_start()[c] .. cell_start()[c+1]).
+  const std::vector<Index>& sorted_ids() const { return sorted_; }
+  const std::vector<Index>& cell_start() const { return cell_start_; }
+  /// Cell index of a point.
+  Index cell_of(const Vec<Dim>& x) const;
+
+ private:
+  std::array<Index, Dim> cell_coords(const Vec<Dim>& x) const;
+
+  Domain<Dim> domain_;
+  Real radius_;
+  Vec<Dim> cell_width_;
+  std::array<Index, Dim> ncell_{};
+  const std::vector<Vec<Dim>>* positions_;
+  std::vector<Index> cell_start_;  ///< size num_cells + 1
+  std::vector<Index> sorted_;      ///< source ids sorted by cell
+  std::vector<Vec<Dim>> sorted_x_; ///< source positions in cell order (contiguous scan)
+};
+
+/// Convenience: neighbours of `queries` among `sources` within `radius`.
+template <int Dim>
+NeighborList find_neighbors(const Domain<Dim>& domain, Real radius, const std::vector<Vec<Dim>>& queries,
+                            const std::vector<Vec<Dim>>& sources) {
+  return CellList<Dim>(domain, radius, sources).build_neighbors(queries);
+}
+
+}  // namespace sph

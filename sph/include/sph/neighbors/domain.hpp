@@ -1,0 +1,51 @@
+#pragma once
+/// The axis-aligned box that bounds a simulation, with optional periodic axes.
+///
+/// Neighbour search bins particles into cells of this box; a periodic axis wraps both the binning and
+/// the pair displacement (minimum image), so a pair loop must take x_ij from `displacement`.
+#include <sph/core/types.hpp>
+
+#include <array>
+#include <cmath>
+
+namespace sph {
+
+template <int Dim>
+struct Domain {
+  Vec<Dim> lo = Vec<Dim>::Zero();
+  Vec<Dim> hi = Vec<Dim>::Ones();
+  std::array<bool, Dim> periodic{};  ///< all false by default
+
+  Vec<Dim> length() const { return hi - lo; }
+
+  bool contains(const Vec<Dim>& x) const {
+    for (int d = 0; d < Dim; ++d)
+      if (!periodic[d] && (x[d] < lo[d] || x[d] > hi[d])) return false;
+    return true;
+  }
+
+  /// x_i - x_j, wrapped to the nearest periodic image along periodic axes.
+  Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
+    Vec<Dim> d = xi - xj;
+    for (int a = 0; a < Dim; ++a) {
+      if (periodic[a]) {
+        const Real L = hi[a] - lo[a];
+        d[a] -= L * std::nearbyint(d[a] / L);
+      }
+    }
+    return d;
+  }
+
+  /// Map a position back into the box along periodic axes.
+  Vec<Dim> wrap(Vec<Dim> x) const {
+    for (int a = 0; a < Dim; ++a) {
+      if (periodic[a]) {
+        const Real L = hi[a] - lo[a];
+        x[a] -= L * std::floor((x[a] - lo[a]) / L);
+      }
+    }
+    return x;
+  }
+};
+
+}  // namespace sph

@@ -1,0 +1,12 @@
+#pragma once
+/// Factories of the verification cases, one per case folder (cases/<name>/<name>.cpp).
+#include "case.hpp"
+
+#include <memory>
+
+namespace sph::verify {
+
+std::unique_ptr<Case> make_kernel_consistency();
+std::unique_ptr<Case> make_approximation_convergence();
+
+}  // namespace sph::verify

@@ -1,0 +1,28 @@
+#include "case.hpp"
+#include "cases.hpp"
+
+#include <stdexcept>
+
+namespace sph::verify {
+
+const std::vector<CaseInfo>& registered_cases() {
+  static const std::vector<CaseInfo> cases = {
+      {"kernel_consistency",
+       "Kernel moments by quadrature and lattice sums, compact support and continuity, for every kernel and dimension",
+       make_kernel_consistency},
+      {"approximation_convergence",
+       "Observed order of SPH interpolation and gradient (plain and Bonet-Lok corrected) in 1-D, 2-D and 3-D",
+       make_approximation_convergence},
+  };
+  return cases;
+}
+
+const CaseInfo& find_case(const std::string& name) {
+  for (const auto& c : registered_cases())
+    if (c.name == name) return c;
+  std::string valid;
+  for (const auto& c : registered_cases()) valid += (valid.empty() ? "" : ", ") + c.name;
+  throw std::invalid_argument("unknown case '" + name + "'; valid cases: " + valid);
+}
+
+}  // namespace sph::verify

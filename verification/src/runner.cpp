@@ -1,0 +1,131 @@
+#include "runner.hpp"
+
+#include "case.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace sph::verify {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Progress on stderr, at most a few lines per second, so that long runs show they are alive.
+Progress make_progress(const std::string& name, bool quiet) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [name, quiet, last](double fraction, const std::string& message) {
+    if (quiet) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1.0 && now - *last < std::chrono::milliseconds(500)) return;
+    *last = now;
+    std::cerr << fmt::format("  [{}] {:5.1f}%  {}\n", name, 100.0 * fraction, message);
+  };
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Draw the case's figures with its matplotlib script, if there is one; returns PNGs relative to report_dir.
+std::vector<std::string> draw_figures(const VerifyOptions& opt, const std::string& name, const fs::path& out_dir,
+                                      CheckList& checks) {
+  std::vector<std::string> figs;
+  const fs::path script = opt.plots_dir / (name + ".py");
+  if (!opt.figures || !fs::exists(script)) return figs;
+  if (!fs::exists(opt.python)) {
+    checks.info("figures not drawn", 0.0, "", opt.python + " not found (scripts/setup installs python3-matplotlib)");
+    return figs;
+  }
+  const std::string cmd = shell_quote(opt.python) + " " + shell_quote(script.string()) + " " +
+                          shell_quote(out_dir.string()) + " > " + shell_quote((out_dir / "plot.log").string()) +
+                          " 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    checks.info("figures not drawn", 0.0, "", "figure script failed; see " + (out_dir / "plot.log").string());
+  std::vector<fs::path> pngs;
+  for (const auto& e : fs::directory_iterator(out_dir))
+    if (e.path().extension() == ".png") pngs.push_back(e.path());
+  std::sort(pngs.begin(), pngs.end());
+  for (const auto& p : pngs) figs.push_back((fs::path(name) / p.filename()).string());
+  return figs;
+}
+
+CaseResult run_one(const VerifyOptions& opt, const CaseInfo& info, const fs::path& case_file) {
+  CaseResult res;
+  res.name = info.name;
+  res.summary = info.summary;
+  res.case_file = case_file.string();
+  CheckList checks(info.name);
+  RunContext ctx;
+  ctx.tier = opt.tier;
+  ctx.out_dir = opt.report_dir / info.name;
+  ctx.threads = opt.threads;
+  ctx.progress = make_progress(info.name, opt.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    fs::remove_all(ctx.out_dir);
+    fs::create_directories(ctx.out_dir);
+    const auto config = io::Config::load(case_file);
+    const auto declared = config.string("case");
+    if (declared != info.name)
+      config.fail("case", fmt::format("= \"{}\" but this file is run as case '{}'", declared, info.name));
+    const auto tiers = config.table("tiers");
+    const auto tier = tiers.table(opt.tier);
+    auto c = info.make();
+    c->setup(config, tier, ctx);
+    // Every key must have been read, except the tiers that are not run now (validated when they are).
+    for (const auto& t : {"quick", "full"})
+      if (t != opt.tier && tiers.has(t)) tiers.table(t).mark_all_used();
+    config.check_all_used();
+    c->run(ctx);
+    c->evaluate(checks);
+  } catch (const std::exception& e) {
+    res.error = e.what();
+    checks.add("case ran", 0.0, 1.0, 0.0, ToleranceKind::absolute, "", "the case must set up and run");
+  }
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (res.error.empty()) res.figures = draw_figures(opt, info.name, ctx.out_dir, checks);
+  res.checks = checks.checks();
+  res.infos = checks.infos();
+  return res;
+}
+
+}  // namespace
+
+Report run_verification(const VerifyOptions& opt) {
+#ifdef _OPENMP
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+#endif
+  if (opt.tier != "quick" && opt.tier != "full")
+    throw std::invalid_argument("unknown tier '" + opt.tier + "'; valid tiers: quick, full");
+  Report report;
+  report.tier = opt.tier;
+  if (opt.case_file) {
+    const auto config = io::Config::load(*opt.case_file);
+    const auto& info = find_case(config.string("case"));
+    report.cases.push_back(run_one(opt, info, *opt.case_file));
+    return report;
+  }
+  std::vector<const CaseInfo*> selected;
+  if (opt.cases.empty())
+    for (const auto& c : registered_cases()) selected.push_back(&c);
+  else
+    for (const auto& n : opt.cases) selected.push_back(&find_case(n));
+  for (const auto* info : selected) {
+    if (!opt.quiet) std::cerr << fmt::format("case {} ({} tier)\n", info->name, opt.tier);
+    report.cases.push_back(run_one(opt, *info, opt.cases_dir / info->name / "case.toml"));
+  }
+  return report;
+}
+
+}  // namespace sph::verify
