@@ -1,13 +1,9 @@
 # The verification harness and its cases (library sph_verification, used by the `sph` program and tests).
-add_library(sph_verification
-  src/check.cpp
-  src/convergence.cpp
-  src/report.cpp
-  src/runner.cpp
-  src/registry.cpp
-  cases/kernel_consistency/kernel_consistency.cpp
-  cases/approximation_convergence/approximation_convergence.cpp
-)
+file(GLOB VERIFY_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/analytic/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cases/*/*.cpp)
+add_library(sph_verification ${VERIFY_SOURCES})
 target_include_directories(sph_verification PUBLIC harness cases analytic)
 target_link_libraries(sph_verification PUBLIC sph::sph GSL::gsl nlohmann_json::nlohmann_json)
 target_compile_definitions(sph_verification PUBLIC SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

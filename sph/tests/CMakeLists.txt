@@ -1,8 +1,5 @@
 include(GoogleTest)
-add_executable(sph_unit_tests
-  test_kernels.cpp
-  test_neighbors.cpp
-  test_case_file.cpp
-)
-target_link_libraries(sph_unit_tests PRIVATE sph::sph GTest::gtest_main)
+file(GLOB SPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(sph_unit_tests ${SPH_TEST_SOURCES})
+target_link_libraries(sph_unit_tests PRIVATE sph::sph GTest::gtest_main GTest::gmock)
 gtest_discover_tests(sph_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

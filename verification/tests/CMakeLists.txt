@@ -1,14 +1,14 @@
 include(GoogleTest)
-add_executable(verification_unit_tests
-  test_report.cpp
-  test_convergence.cpp
-)
-target_link_libraries(verification_unit_tests PRIVATE sph_verification GTest::gtest_main)
+file(GLOB VERIFY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(verification_unit_tests ${VERIFY_TEST_SOURCES})
+target_link_libraries(verification_unit_tests PRIVATE sph_verification GTest::gtest_main GTest::gmock)
 gtest_discover_tests(verification_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# The quick verification tier, one CTest test per case, so `make test` runs it.
-foreach(case_name kernel_consistency approximation_convergence)
+# The quick verification tier, one CTest test per case, so `make test` runs it. Keep this list equal to
+# the registry (verification/src/registry.cpp); a test in verification_unit_tests checks that it is.
+set(SPH_QUICK_CASES kernel_consistency approximation_convergence)
+foreach(case_name ${SPH_QUICK_CASES})
   add_test(NAME verify_quick_${case_name}
-           COMMAND sph_cli verify --tier quick --case ${case_name} --report ${PROJECT_BINARY_DIR}/reports/quick --quiet)
+           COMMAND sph_cli verify --tier quick --case ${case_name} --report ${PROJECT_BINARY_DIR}/reports/quick/${case_name} --quiet)
   set_tests_properties(verify_quick_${case_name} PROPERTIES LABELS verify TIMEOUT 900)
 endforeach()
