@@ -28,6 +28,8 @@ std::string show(const toml::node& n) {
   }
   n.visit([&](auto&& v) {
     if constexpr (toml::is_string<decltype(v)>) os << '"' << v.get() << '"';
+    // fmt: shortest round-trip digits (an ostream would print 0.5000001 as 0.5) and true/false, not 1/0.
+    else if constexpr (toml::is_number<decltype(v)> || toml::is_boolean<decltype(v)>) os << fmt::format("{}", v.get());
     else if constexpr (toml::is_value<decltype(v)>) os << v.get();
     else os << "?";
   });
@@ -61,7 +63,9 @@ bool Bounds::contains(Real x) const {
 }
 
 std::string Bounds::describe() const {
-  return fmt::format("in {}{}, {}{}", lo_open ? '(' : '[', fmt_real(lo), fmt_real(hi), hi_open ? ')' : ']');
+  // An infinite end is never in the interval (contains() rejects non-finite values): show it open.
+  return fmt::format("in {}{}, {}{}", lo_open || std::isinf(lo) ? '(' : '[', fmt_real(lo), fmt_real(hi),
+                     hi_open || std::isinf(hi) ? ')' : ']');
 }
 
 Config Config::load(const std::filesystem::path& file) {
@@ -194,6 +198,17 @@ std::vector<std::string> Config::strings(std::string_view key) const {
   for (const auto& e : *n.as_array()) {
     if (!e.is_string()) fail(key, fmt::format("must be an array of strings, element {} is {}", show(e), type_name(e)));
     out.push_back(e.as_string()->get());
+  }
+  return out;
+}
+
+std::vector<bool> Config::booleans(std::string_view key) const {
+  const auto& n = *static_cast<const toml::node*>(node(key));
+  if (!n.is_array()) fail(key, fmt::format("must be an array of booleans, got {} {}", type_name(n), show(n)));
+  std::vector<bool> out;
+  for (const auto& e : *n.as_array()) {
+    if (!e.is_boolean()) fail(key, fmt::format("must be an array of booleans, element {} is {}", show(e), type_name(e)));
+    out.push_back(e.as_boolean()->get());
   }
   return out;
 }

@@ -8,5 +8,7 @@ namespace sph::verify {
 
 std::unique_ptr<Case> make_kernel_consistency();
 std::unique_ptr<Case> make_approximation_convergence();
+std::unique_ptr<Case> make_hydrostatic_column();
+std::unique_ptr<Case> make_dam_break();
 
 }  // namespace sph::verify

@@ -13,6 +13,11 @@ const std::vector<CaseInfo>& registered_cases() {
       {"approximation_convergence",
        "Observed order of SPH interpolation and gradient (plain and Bonet-Lok corrected) in 1-D, 2-D and 3-D",
        make_approximation_convergence},
+      {"hydrostatic_column",
+       "Water at rest in a tank: pressure against rho g d, with a three-resolution study (observed order, GCI)",
+       make_hydrostatic_column},
+      {"dam_break", "Collapse of a water column on a dry bed: surge front against Martin & Moyce (1952)",
+       make_dam_break},
   };
   return cases;
 }

@@ -6,7 +6,7 @@ gtest_discover_tests(verification_unit_tests PROPERTIES LABELS unit DISCOVERY_TI
 
 # The quick verification tier, one CTest test per case, so `make test` runs it. Keep this list equal to
 # the registry (verification/src/registry.cpp); a test in verification_unit_tests checks that it is.
-set(SPH_QUICK_CASES kernel_consistency approximation_convergence)
+set(SPH_QUICK_CASES kernel_consistency approximation_convergence hydrostatic_column dam_break)
 foreach(case_name ${SPH_QUICK_CASES})
   add_test(NAME verify_quick_${case_name}
            COMMAND sph_cli verify --tier quick --case ${case_name} --report ${PROJECT_BINARY_DIR}/reports/quick/${case_name} --quiet)

@@ -2,8 +2,7 @@
 /// A set of particles stored as a structure of arrays: one contiguous std::vector per field.
 ///
 /// A simulation holds several sets (soil, water, walls, rigid bodies); each is one ParticleSet with
-/// its own name. Fields that a set does not need stay empty-sized only if the set never resizes them;
-/// `resize` sizes every field so that indices are always valid.
+/// its own name. `resize` sizes every field, so an index valid for one field is valid for all.
 #include <sph/core/types.hpp>
 
 #include <string>
@@ -33,6 +32,14 @@ class ParticleSet {
     rho.resize(un, 0.0);
     pressure.resize(un, 0.0);
     stress.resize(un, Tensor3::Zero());
+    dvdt.resize(un, Vec<Dim>::Zero());
+    drhodt.resize(un, 0.0);
+    vxsph.resize(un, Vec<Dim>::Zero());
+    normal.resize(un, Vec<Dim>::Zero());
+    vbc.resize(un, Vec<Dim>::Zero());
+    const auto old = id.size();
+    id.resize(un, 0);
+    for (std::size_t k = old; k < un; ++k) id[k] = static_cast<Index>(k);
   }
 
   /// Append one particle at position `pos` with mass `m` and density `density`; returns its index.
@@ -52,6 +59,18 @@ class ParticleSet {
   std::vector<Real> rho;           ///< density [kg/m^3]
   std::vector<Real> pressure;      ///< pressure [Pa], compression positive
   std::vector<Tensor3> stress;     ///< Cauchy stress [Pa], tension positive, 3x3 also in 2-D
+
+  // Rates and corrections written by the scheme each step.
+  std::vector<Vec<Dim>> dvdt;      ///< acceleration [m/s^2]
+  std::vector<Real> drhodt;        ///< density rate [kg/m^3/s]
+  std::vector<Vec<Dim>> vxsph;     ///< XSPH velocity correction added to v when moving [m/s]
+
+  // Boundary particles (walls, rigid bodies): outward normal of the wall surface and the velocity that
+  // neighbours see in viscous terms (Adami et al. 2012 extrapolation). Unused by other sets.
+  std::vector<Vec<Dim>> normal;
+  std::vector<Vec<Dim>> vbc;
+
+  std::vector<Index> id;           ///< original index, stable under reordering (named in error messages)
 
  private:
   std::string name_;

@@ -73,6 +73,7 @@ class Config {
   std::string choice_or(std::string_view key, const std::vector<std::string>& choices, std::string fallback) const;
   std::vector<Real> reals(std::string_view key, Bounds b = Bounds::any()) const;
   std::vector<std::string> strings(std::string_view key) const;
+  std::vector<bool> booleans(std::string_view key) const;
 
   /// A sub-table; missing is an error.
   Config table(std::string_view key) const;

@@ -1,0 +1,149 @@
+#pragma once
+/// The time-stepping engine: particle sets with their roles, one rate evaluation per step, and the
+/// kick-drift-kick leapfrog.
+///
+/// Sets and roles. A Simulation holds any number of fluid sets (weakly compressible water) and boundary
+/// sets (fixed walls, structures inside the domain, rigid bodies moving at a prescribed velocity). Every
+/// set searches every other set it interacts with: fluid <- fluid, fluid <- boundary, boundary <- fluid.
+///
+/// One step (staggered leapfrog; velocities live at half steps, positions, densities and stresses at
+/// whole steps; Bui et al. 2008, Int. J. Numer. Anal. Meth. Geomech. 32:1537, §4.4):
+///  1. neighbour search at x_n;
+///  2. boundary particles take pressure and velocity from the fluid around them (Adami, Hu & Adams 2012,
+///     J. Comput. Phys. 231:7057-7075, Eqs. 22-28): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f x_wf W_wf)
+///     / sum_f W_wf and rho_w from the equation of state; the velocity seen in viscous terms is 2 v_b - v~
+///     (no-slip) or v~ with its normal part mirrored (free-slip), v~ = sum_f v_f W_wf / sum_f W_wf;
+///  3. forces at (x_n, rho_n, v_{n-1/2}): momentum, paper Eq. 11 with sigma = -p I and the Monaghan 1992
+///     artificial viscosity inside the sum (against boundary particles with the wall-normal relative
+///     velocity only), Morris 1997 laminar viscosity, gravity; and the reaction on each
+///     boundary set that records it (minus the sum of the pair forces its particles exert on the fluid);
+///  4. kick: v_{n+1/2} = v_{n-1/2} + dt a_n;
+///  5. continuity (paper Eq. 10) and XSPH (Monaghan 1989, J. Comput. Phys. 82:1) with v_{n+1/2} at x_n:
+///     rho_{n+1} = rho_n + dt drho/dt,  x_{n+1} = x_n + dt (v_{n+1/2} + dv_xsph).
+/// Density (and later stress) is updated with the new velocity, so for the acoustic and elastic modes the
+/// scheme is the symplectic (Stormer-Verlet) leapfrog, stable for omega dt < 2. A scheme that evaluates the
+/// continuity rate with the old velocity amplifies those modes every step. The state (x, rho, v) alone
+/// defines the next step, so a restart from a checkpoint of it continues bit-identically. Reported
+/// velocities are v_{n-1/2}.
+#include <sph/core/particle_set.hpp>
+#include <sph/integrators/time_step.hpp>
+#include <sph/kernels/kernel.hpp>
+#include <sph/materials/water.hpp>
+#include <sph/neighbors/domain.hpp>
+#include <sph/neighbors/neighbor_list.hpp>
+#include <sph/physics/artificial_viscosity.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+enum class WallCondition { no_slip, free_slip };
+
+/// Raised when the state becomes invalid (NaN/Inf, a particle outside the domain, a time step above a
+/// stability limit during the run). The message names the set, particle, field, step and time.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+template <int Dim>
+struct FluidSet {
+  ParticleSet<Dim> particles;
+  Water water;
+  Real alpha = 0.0;   ///< artificial viscosity alpha (Monaghan 1992)
+  Real beta = 0.0;    ///< artificial viscosity beta
+  Real xsph = 0.0;    ///< XSPH epsilon in [0, 1]
+};
+
+template <int Dim>
+struct BoundarySet {
+  ParticleSet<Dim> particles;   ///< `normal` must point out of the wall into the fluid
+  WallCondition condition = WallCondition::no_slip;
+  Vec<Dim> velocity = Vec<Dim>::Zero();  ///< prescribed rigid velocity (zero for a fixed wall)
+  bool record_force = false;
+  Vec<Dim> force = Vec<Dim>::Zero();     ///< force the fluid exerts on the set [N per unit length in 2-D]
+};
+
+struct TimeControl {
+  Real dt = 0.0;            ///< fixed step, or the first/maximum step when adaptive
+  bool adaptive = false;
+  TimeStepFactors factors;
+};
+
+template <int Dim>
+class Simulation {
+ public:
+  Simulation(const Domain<Dim>& domain, Kernel<Dim> kernel, const Vec<Dim>& gravity, const TimeControl& time);
+
+  Index add_fluid(FluidSet<Dim> set);
+  Index add_boundary(BoundarySet<Dim> set);
+
+  /// Validate the set-up and check the time step against the limits; throws std::invalid_argument with
+  /// the limit if a fixed dt is too large.
+  void initialise();
+  /// Advance one step. Throws SimulationError if the new state is invalid; `restore_last_good()` then
+  /// puts back the state before that step, so that the caller can checkpoint it.
+  void step();
+  void restore_last_good();
+
+  /// The smallest stability limit for the current state.
+  TimeStepLimit stable_dt() const;
+
+  Real time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  Real dt() const { return dt_; }
+  const Domain<Dim>& domain() const { return domain_; }
+  const Kernel<Dim>& kernel() const { return kernel_; }
+  Real h() const { return h_; }
+  const Vec<Dim>& gravity() const { return gravity_; }
+
+  std::vector<FluidSet<Dim>>& fluids() { return fluids_; }
+  const std::vector<FluidSet<Dim>>& fluids() const { return fluids_; }
+  std::vector<BoundarySet<Dim>>& boundaries() { return boundaries_; }
+  const std::vector<BoundarySet<Dim>>& boundaries() const { return boundaries_; }
+
+  /// Restore time, step and dt (the particle fields are restored by the caller, e.g. from a checkpoint).
+  void restore_clock(Real time, std::int64_t step, Real dt) {
+    time_ = time;
+    step_ = step;
+    dt_ = dt;
+    initialised_ = true;
+  }
+
+  Real kinetic_energy() const;
+  Real max_speed() const;
+
+ private:
+  void boundary_from_fluid();
+  void fluid_forces();
+  void boundary_forces();
+  void fluid_continuity();
+  void validate_state() const;
+  void build_neighbors();
+
+  Domain<Dim> domain_;
+  Kernel<Dim> kernel_;
+  Real h_;
+  Vec<Dim> gravity_;
+  TimeControl time_control_;
+  Real time_ = 0.0;
+  Real dt_ = 0.0;
+  std::int64_t step_ = 0;
+  bool initialised_ = false;
+
+  std::vector<FluidSet<Dim>> fluids_;
+  std::vector<BoundarySet<Dim>> boundaries_;
+  struct Backup {
+    std::vector<FluidSet<Dim>> fluids;
+    std::vector<BoundarySet<Dim>> boundaries;
+    Real time = 0.0, dt = 0.0;
+    std::int64_t step = 0;
+  } backup_;
+
+  // Neighbour lists, rebuilt every step: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
+  std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
+};
+
+}  // namespace sph

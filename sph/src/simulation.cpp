@@ -1,0 +1,407 @@
+#include <sph/neighbors/cell_list.hpp>
+#include <sph/scheme/for_each_pair.hpp>
+#include <sph/scheme/simulation.hpp>
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace sph {
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Domain<Dim>& domain, Kernel<Dim> kernel, const Vec<Dim>& gravity,
+                            const TimeControl& time)
+    : domain_(domain),
+      kernel_(std::move(kernel)),
+      h_(std::visit([](const auto& k) { return k.h(); }, kernel_)),
+      gravity_(gravity),
+      time_control_(time),
+      dt_(time.dt) {
+  if (!(time.dt > 0.0)) throw std::invalid_argument(fmt::format("time step must be > 0, got {}", time.dt));
+}
+
+template <int Dim>
+Index Simulation<Dim>::add_fluid(FluidSet<Dim> set) {
+  fluids_.push_back(std::move(set));
+  return static_cast<Index>(fluids_.size()) - 1;
+}
+
+template <int Dim>
+Index Simulation<Dim>::add_boundary(BoundarySet<Dim> set) {
+  for (auto& v : set.particles.v) v = set.velocity;
+  boundaries_.push_back(std::move(set));
+  return static_cast<Index>(boundaries_.size()) - 1;
+}
+
+template <int Dim>
+Real Simulation<Dim>::max_speed() const {
+  Real vmax = 0.0;
+  for (const auto& f : fluids_)
+    for (const auto& v : f.particles.v) vmax = std::max(vmax, v.norm());
+  return vmax;
+}
+
+template <int Dim>
+Real Simulation<Dim>::kinetic_energy() const {
+  Real e = 0.0;
+  for (const auto& f : fluids_)
+    for (Index i = 0; i < f.particles.size(); ++i) e += 0.5 * f.particles.mass[i] * f.particles.v[i].squaredNorm();
+  return e;
+}
+
+template <int Dim>
+TimeStepLimit Simulation<Dim>::stable_dt() const {
+  TimeStepLimit lim;
+  const auto& fac = time_control_.factors;
+  const Real vmax = max_speed();
+  for (const auto& f : fluids_) {
+    const Real c0 = f.water.c0();
+    tighten(lim, fac.cfl * h_ / (c0 + vmax), "CFL",
+            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s, max|v| = {} m/s ({})", fac.cfl, h_, c0, vmax,
+                        f.particles.name()));
+    if (f.water.nu() > 0.0)
+      tighten(lim, fac.viscous * h_ * h_ / f.water.nu(), "viscous",
+              fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
+                          f.particles.name()));
+  }
+  const Real g = gravity_.norm();
+  if (g > 0.0)
+    tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
+            fmt::format("{} * sqrt(h / |g|) with h = {} m, |g| = {} m/s^2", fac.body_force, h_, g));
+  return lim;
+}
+
+template <int Dim>
+void Simulation<Dim>::initialise() {
+  if (fluids_.empty()) throw std::invalid_argument("simulation has no fluid set");
+  for (const auto& f : fluids_)
+    for (Index i = 0; i < f.particles.size(); ++i)
+      if (!domain_.contains(f.particles.x[i]))
+        throw std::invalid_argument(fmt::format("particle {} of set '{}' at ({}) starts outside the domain", i,
+                                                f.particles.name(), fmt::join(f.particles.x[i].data(),
+                                                                              f.particles.x[i].data() + Dim, ", ")));
+  const auto lim = stable_dt();
+  if (time_control_.adaptive) dt_ = std::min(time_control_.dt, lim.dt);
+  else if (dt_ > lim.dt)
+    throw std::invalid_argument(fmt::format("time step dt = {} s exceeds the {} limit {:.6g} s = {}", dt_, lim.name,
+                                            lim.dt, lim.detail));
+  for (auto& f : fluids_)
+    for_each_particle(f.particles.size(), [&](Index i) { f.particles.pressure[i] = f.water.pressure(f.particles.rho[i]); });
+  validate_state();
+  initialised_ = true;
+}
+
+template <int Dim>
+void Simulation<Dim>::build_neighbors() {
+  const Real radius = support_radius(kernel_);
+  const auto nf = fluids_.size(), nb = boundaries_.size();
+  std::vector<CellList<Dim>> fluid_cells, boundary_cells;
+  fluid_cells.reserve(nf);
+  boundary_cells.reserve(nb);
+  for (const auto& f : fluids_) fluid_cells.emplace_back(domain_, radius, f.particles.x);
+  for (const auto& b : boundaries_) boundary_cells.emplace_back(domain_, radius, b.particles.x);
+  ff_.assign(nf, std::vector<NeighborList>(nf));
+  fb_.assign(nf, std::vector<NeighborList>(nb));
+  bf_.assign(nb, std::vector<NeighborList>(nf));
+  for (std::size_t a = 0; a < nf; ++a) {
+    for (std::size_t s = 0; s < nf; ++s) ff_[a][s] = fluid_cells[s].build_neighbors(fluids_[a].particles.x);
+    for (std::size_t b = 0; b < nb; ++b) fb_[a][b] = boundary_cells[b].build_neighbors(fluids_[a].particles.x);
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t s = 0; s < nf; ++s) bf_[b][s] = fluid_cells[s].build_neighbors(boundaries_[b].particles.x);
+}
+
+template <int Dim>
+void Simulation<Dim>::boundary_from_fluid() {
+  const Water& eos = fluids_.front().water;  // boundary densities follow the first fluid's equation of state
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+          auto& wall = boundaries_[b];
+          auto& w = wall.particles;
+          for_each_particle(w.size(), [&](Index i) {
+            Real sw = 0.0, sp = 0.0;
+            Vec<Dim> srx = Vec<Dim>::Zero(), sv = Vec<Dim>::Zero();
+            for (std::size_t s = 0; s < fluids_.size(); ++s) {
+              const auto& f = fluids_[s].particles;
+              const auto& nl = bf_[b][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
+                const Real Wij = W.W(xij.norm());
+                sw += Wij;
+                sp += f.pressure[j] * Wij;
+                srx += f.rho[j] * Wij * xij;
+                sv += f.v[j] * Wij;
+              }
+            }
+            if (sw > 0.0) {
+              // a_w = 0: boundary sets move at constant velocity.
+              w.pressure[i] = (sp + gravity_.dot(srx)) / sw;
+              const Vec<Dim> vt = sv / sw;
+              if (wall.condition == WallCondition::no_slip) w.vbc[i] = 2.0 * wall.velocity - vt;
+              else {
+                const Vec<Dim>& n = w.normal[i];
+                w.vbc[i] = vt - 2.0 * (vt - wall.velocity).dot(n) * n;
+              }
+            } else {
+              w.pressure[i] = 0.0;
+              w.vbc[i] = wall.velocity;
+            }
+            w.rho[i] = eos.density(w.pressure[i]);
+          });
+        }
+      },
+      kernel_);
+}
+
+namespace {
+
+/// The force of one neighbour j (fluid or boundary particle) on fluid particle i, per unit mass of i:
+/// pressure (paper Eq. 11 with sigma = -p I), Monaghan 1992 artificial viscosity with `v_av` (v_i - v_j, or
+/// v_i - v_wall: the viscosity then only resists interpenetration) and Morris 1997 laminar viscosity with
+/// `v_visc` (v_i - v_j, or v_i minus the extrapolated no-slip/free-slip velocity). mu_sum = mu_i + mu_j.
+template <int Dim, class K>
+inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, Real pi, Real pj,
+                            const Vec<Dim>& v_av, const Vec<Dim>& v_visc, Real mu_sum, Real c_mean,
+                            const ArtificialViscosity_Monaghan1992& av, Real h2) {
+  const Real r2 = xij.squaredNorm();
+  const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
+  const Real inv_rr = 1.0 / (rhoi * rhoj);
+  const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
+  Vec<Dim> dv = -mj * ((pi + pj) * inv_rr + Pi) * gradW;
+  if (mu_sum > 0.0) dv += (mj * mu_sum * inv_rr * xij.dot(gradW) / (r2 + 0.01 * h2)) * v_visc;
+  return dv;
+}
+
+/// The wall-normal part of a velocity. Against boundary particles the artificial viscosity sees only the
+/// normal approach speed: it is there to stop penetration, and the tangential resistance of a wall is the
+/// laminar viscosity's job (no-slip or free-slip through the extrapolated velocity).
+template <int Dim>
+inline Vec<Dim> normal_part(const Vec<Dim>& v, const Vec<Dim>& n) {
+  return n.dot(v) * n;
+}
+
+}  // namespace
+
+template <int Dim>
+void Simulation<Dim>::fluid_forces() {
+  const Real h2 = h_ * h_;
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < fluids_.size(); ++a) {
+          auto& F = fluids_[a];
+          auto& p = F.particles;
+          const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
+          const Real mu_i = F.water.nu() * F.water.rho0();
+          for_each_particle(p.size(), [&](Index i) {
+            Vec<Dim> acc = gravity_;
+            const Vec<Dim>& xi = p.x[i];
+            const Vec<Dim>& vi = p.v[i];
+            for (std::size_t s = 0; s < fluids_.size(); ++s) {
+              const auto& S = fluids_[s];
+              const auto& q = S.particles;
+              const Real mu_sum = mu_i + S.water.nu() * S.water.rho0();
+              const Real c_mean = 0.5 * (F.water.c0() + S.water.c0());
+              const auto& nl = ff_[a][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> vij = vi - q.v[j];
+                acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
+                                        p.pressure[i], q.pressure[j], vij, vij, mu_sum, c_mean, av, h2);
+              }
+            }
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+              const auto& B = boundaries_[b];
+              const auto& w = B.particles;
+              const auto& nl = fb_[a][b];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                acc += fluid_force<Dim>(W, domain_.displacement(xi, w.x[j]), w.mass[j], p.rho[i], w.rho[j],
+                                        p.pressure[i], w.pressure[j], normal_part<Dim>(vi - B.velocity, w.normal[j]),
+                                        vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2);
+              }
+            }
+            p.dvdt[i] = acc;
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::fluid_continuity() {
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < fluids_.size(); ++a) {
+          auto& F = fluids_[a];
+          auto& p = F.particles;
+          const bool xsph = F.xsph > 0.0;
+          for_each_particle(p.size(), [&](Index i) {
+            Real drho = 0.0;
+            Vec<Dim> dvx = Vec<Dim>::Zero();
+            const Vec<Dim>& xi = p.x[i];
+            const Vec<Dim>& vi = p.v[i];
+            for (std::size_t s = 0; s < fluids_.size(); ++s) {
+              const auto& q = fluids_[s].particles;
+              const auto& nl = ff_[a][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(xi, q.x[j]);
+                const Real r = xij.norm();
+                const Vec<Dim> vij = vi - q.v[j];
+                drho += q.mass[j] * W.dWdr_over_r(r) * vij.dot(xij);
+                if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
+              }
+            }
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+              const auto& B = boundaries_[b];
+              const auto& w = B.particles;
+              const auto& nl = fb_[a][b];
+              const Index* row = nl.row(i);
+              const Vec<Dim> vib = vi - B.velocity;
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(xi, w.x[j]);
+                drho += w.mass[j] * W.dWdr_over_r(xij.norm()) * vib.dot(xij);
+              }
+            }
+            p.drhodt[i] = drho;
+            p.vxsph[i] = F.xsph * dvx;
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::boundary_forces() {
+  const Real h2 = h_ * h_;
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+          auto& B = boundaries_[b];
+          if (!B.record_force) continue;
+          auto& w = B.particles;
+          // Per boundary particle: minus the force its pairs exert on the fluid; then a serial sum in
+          // particle order, so the total does not depend on the thread count.
+          std::vector<Vec<Dim>> fw(static_cast<std::size_t>(w.size()), Vec<Dim>::Zero());
+          for_each_particle(w.size(), [&](Index j) {
+            for (std::size_t s = 0; s < fluids_.size(); ++s) {
+              const auto& F = fluids_[s];
+              const auto& p = F.particles;
+              const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
+              const Real mu_i = F.water.nu() * F.water.rho0();
+              const auto& nl = bf_[b][s];
+              const Index* row = nl.row(j);
+              for (Index k = 0; k < nl.num_neighbors(j); ++k) {
+                const Index i = row[k];
+                fw[static_cast<std::size_t>(j)] -=
+                    p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i],
+                                                 w.rho[j], p.pressure[i], w.pressure[j],
+                                                 normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), p.v[i] - w.vbc[j],
+                                                 2.0 * mu_i, F.water.c0(), av, h2);
+              }
+            }
+          });
+          B.force.setZero();
+          for (const auto& f : fw) B.force += f;
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::validate_state() const {
+  auto bad = [&](const ParticleSet<Dim>& p, Index i, const char* field) {
+    throw SimulationError(fmt::format("non-finite {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s",
+                                      field, i, p.id[i], p.name(), step_, time_));
+  };
+  for (const auto& f : fluids_) {
+    const auto& p = f.particles;
+    for (Index i = 0; i < p.size(); ++i) {
+      if (!p.x[i].allFinite()) bad(p, i, "position");
+      if (!p.v[i].allFinite()) bad(p, i, "velocity");
+      if (!std::isfinite(p.rho[i])) bad(p, i, "density");
+      if (!(p.rho[i] > 0.0)) throw SimulationError(fmt::format(
+          "non-positive density {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", p.rho[i], i, p.id[i],
+          p.name(), step_, time_));
+      if (!p.dvdt[i].allFinite()) bad(p, i, "acceleration");
+      if (!domain_.contains(p.x[i]))
+        throw SimulationError(fmt::format("particle {} (id {}) of set '{}' left the domain at step {}, t = {:.9g} s: "
+                                          "x = ({})",
+                                          i, p.id[i], p.name(), step_, time_,
+                                          fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
+    }
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::step() {
+  if (!initialised_) throw std::logic_error("Simulation::step called before initialise()");
+  backup_.fluids = fluids_;
+  backup_.boundaries = boundaries_;
+  backup_.time = time_;
+  backup_.dt = dt_;
+  backup_.step = step_;
+
+  if (time_control_.adaptive) dt_ = std::min(time_control_.dt, stable_dt().dt);
+  else {
+    const auto lim = stable_dt();
+    if (dt_ > lim.dt)
+      throw SimulationError(fmt::format("at step {}, t = {:.9g} s the time step dt = {} s exceeds the {} limit {:.6g} s "
+                                        "= {}",
+                                        step_, time_, dt_, lim.name, lim.dt, lim.detail));
+  }
+  const Real dt = dt_;
+  build_neighbors();
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
+  }
+  boundary_from_fluid();
+  fluid_forces();
+  boundary_forces();
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
+  }
+  fluid_continuity();
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) {
+      p.rho[i] += dt * p.drhodt[i];
+      p.x[i] = domain_.wrap(p.x[i] + dt * (p.v[i] + p.vxsph[i]));
+    });
+  }
+  for (auto& b : boundaries_) {
+    if (b.velocity.squaredNorm() == 0.0) continue;
+    auto& p = b.particles;
+    for_each_particle(p.size(), [&](Index i) { p.x[i] = domain_.wrap(p.x[i] + dt * b.velocity); });
+  }
+  time_ += dt;
+  ++step_;
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
+  }
+  validate_state();
+}
+
+template <int Dim>
+void Simulation<Dim>::restore_last_good() {
+  fluids_ = backup_.fluids;
+  boundaries_ = backup_.boundaries;
+  time_ = backup_.time;
+  dt_ = backup_.dt;
+  step_ = backup_.step;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace sph
