@@ -1,13 +1,20 @@
 /// The `sph` command-line program.
 ///   sph verify [--tier quick|full] [--case NAME]... [--case-file FILE.toml] [--report DIR] [--threads N]
+///   sph run CASE.toml [--out DIR] [--threads N] [--restart CHECKPOINT] [--tier quick|full] [--end T]
 ///   sph list
 #include "case.hpp"
 #include "runner.hpp"
+
+#include <sph/io/run_case.hpp>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <iostream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"sph-geo: SPH for large-deformation geotechnics, with its verification suite"};
@@ -27,8 +34,25 @@ int main(int argc, char** argv) {
   verify->add_option("--cases-dir", vopt.cases_dir, "folder of <case>/case.toml");
   verify->add_flag("--no-figures", [&](std::int64_t) { vopt.figures = false; }, "do not draw figures");
   verify->add_flag("--quiet", vopt.quiet, "no progress lines");
+  bool runs_only = false;
+  verify->add_flag("--runs-only", runs_only,
+                   "exit 0 when every case ran, even if checks failed (CTest's smoke run of the quick tier; "
+                   "`make verify` is the pass/fail gate)");
 
   auto* list = app.add_subcommand("list", "list the verification cases");
+
+  sph::io::RunOptions ropt;
+  std::string run_file, restart_file;
+  int run_threads = 0;
+  double end_time = -1.0;
+  auto* run = app.add_subcommand("run", "run a case file: snapshots (HDF5 + XDMF), CSV series, checkpoints");
+  run->add_option("case_file", run_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", ropt.out_dir, "output folder");
+  run->add_option("--threads", run_threads, "OpenMP threads (0: default)")->check(CLI::NonNegativeNumber);
+  run->add_option("--restart", restart_file, "continue from this checkpoint")->check(CLI::ExistingFile);
+  run->add_option("--tier", ropt.tier, "which [tiers.*] table gives dx")->check(CLI::IsMember({"quick", "full"}));
+  run->add_option("--end", end_time, "stop at this time instead of [time] end [s]");
+  run->add_flag("--quiet", ropt.quiet, "no progress lines");
 
   try {
     app.parse(argc, argv);
@@ -41,12 +65,30 @@ int main(int argc, char** argv) {
       for (const auto& c : sph::verify::registered_cases()) std::cout << fmt::format("{:<28} {}\n", c.name, c.summary);
       return 0;
     }
+    if (*run) {
+#ifdef _OPENMP
+      if (run_threads > 0) omp_set_num_threads(run_threads);
+#endif
+      if (!restart_file.empty()) ropt.restart = restart_file;
+      if (end_time > 0.0) ropt.end_time = end_time;
+      const auto steps = sph::io::run_case(run_file, ropt);
+      std::cout << fmt::format("done: {} steps; output in {}\n", steps, ropt.out_dir.string());
+      return 0;
+    }
     if (*verify) {
       if (!case_file.empty()) vopt.case_file = case_file;
       const auto report = sph::verify::run_verification(vopt);
       sph::verify::write_report(report, vopt.report_dir);
       std::cout << sph::verify::to_terminal(report);
       std::cout << fmt::format("report: {}\n", (vopt.report_dir / "summary.md").string());
+      bool all_ran = true;
+      for (const auto& c : report.cases) all_ran = all_ran && c.error.empty();
+      if (runs_only) {
+        if (report.failed() > 0)
+          std::cout << fmt::format("note: {} check(s) failed; see the report (pass/fail gate: make verify)\n",
+                                   report.failed());
+        return all_ran ? 0 : 1;
+      }
       return report.failed() == 0 ? 0 : 1;
     }
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,7 +27,11 @@ CellList<Dim>::CellList(const Domain<Dim>& domain, Real radius, const std::vecto
       throw std::invalid_argument(msg.str());
     }
     // On a periodic axis the cells must tile the period exactly; elsewhere cells may overhang hi.
-    ncell_[d] = std::max<Index>(1, static_cast<Index>(std::floor(L / radius)));
+    // The cells are wider than the radius by a few rounding errors of the cell coordinate (a few ulps of
+    // ncell): with cells exactly `radius` wide, two points on lattice nodes at a distance that rounds to just
+    // below the radius could be binned two cells apart and missed.
+    const Real margin = 1.0 + 8.0 * (std::floor(L / radius) + 2.0) * std::numeric_limits<Real>::epsilon();
+    ncell_[d] = std::max<Index>(1, static_cast<Index>(std::floor(L / (radius * margin))));
     cell_width_[d] = L / static_cast<Real>(ncell_[d]);
     total *= ncell_[d];
   }

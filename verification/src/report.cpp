@@ -217,7 +217,7 @@ std::string to_terminal(const Report& r) {
     }
   wn = std::min<std::size_t>(wn, 60);
   std::string s = fmt::format("{:<{}}  {:<{}}  {:>12}  {:>12}  {:<16}  {}\n", "case", wc, "check", wn, "measured",
-                              wc > 0 ? 12 : 12, "reference", "tolerance", "result");
+                              "reference", "tolerance", "result");
   for (const auto& c : r.cases) {
     for (const auto& k : c.checks)
       s += fmt::format("{:<{}}  {:<{}}  {:>12}  {:>12}  {:<16}  {}\n", k.case_name, wc, k.name.substr(0, 60), wn,

@@ -4,11 +4,15 @@ add_executable(verification_unit_tests ${VERIFY_TEST_SOURCES})
 target_link_libraries(verification_unit_tests PRIVATE sph_verification GTest::gtest_main GTest::gmock)
 gtest_discover_tests(verification_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# The quick verification tier, one CTest test per case, so `make test` runs it. Keep this list equal to
+# The quick verification tier, one CTest test per case, so `make test` runs every case end to end: a test
+# fails when its case cannot be set up or run (bad case file, NaN, particle lost, exception). Whether the
+# checks pass is the job of `make verify` / `make verify-quick`, whose exit status says so. Keep this list equal to
 # the registry (verification/src/registry.cpp); a test in verification_unit_tests checks that it is.
+# One thread each: CTest runs two of them at once on a 2-core machine.
 set(SPH_QUICK_CASES kernel_consistency approximation_convergence hydrostatic_column dam_break)
 foreach(case_name ${SPH_QUICK_CASES})
   add_test(NAME verify_quick_${case_name}
-           COMMAND sph_cli verify --tier quick --case ${case_name} --report ${PROJECT_BINARY_DIR}/reports/quick/${case_name} --quiet)
+           COMMAND sph_cli verify --tier quick --case ${case_name} --threads 1 --runs-only
+                   --report ${PROJECT_BINARY_DIR}/reports/quick/${case_name} --quiet)
   set_tests_properties(verify_quick_${case_name} PROPERTIES LABELS verify TIMEOUT 900)
 endforeach()

@@ -21,8 +21,8 @@ class DamBreak final : public Case {
  public:
   void setup(const io::Config& config, const io::Config& tier, const RunContext&) override {
     config_ = config;
-    a_ = config.table("column").real("a", io::Bounds::positive());
     const auto chk = config.table("check");
+    a_ = chk.real("a", io::Bounds::positive());
     const auto table = read_reference(chk.string("reference")).where("series", chk.string("series"));
     if (table.rows.empty()) chk.fail("series", "no rows of this series in the reference file");
     T_exp_ = table.numbers("T");

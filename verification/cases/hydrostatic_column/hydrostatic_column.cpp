@@ -30,19 +30,15 @@ class HydrostaticColumn final : public Case {
  public:
   void setup(const io::Config& config, const io::Config& tier, const RunContext&) override {
     config_ = config;
-    const auto col = config.table("column");
-    width_ = col.real("width", io::Bounds::positive());
-    depth_ = col.real("depth", io::Bounds::positive());
     const auto chk = config.table("check");
+    width_ = chk.real("width", io::Bounds::positive());
+    depth_ = chk.real("depth", io::Bounds::positive());
     skip_layers_ = static_cast<int>(chk.integer("skip_layers", 0, 10));
     average_from_ = chk.real("average_from", io::Bounds::half_open(0.0, 1.0));
     tolerance_ = chk.real("pressure_tolerance", io::Bounds::positive());
     probe_y_ = chk.real("gci_probe_height", io::Bounds::open(0.0, depth_));
-    levels_.clear();
-    for (Real dx : tier.reals("dx_levels", io::Bounds::positive())) levels_.push_back({dx});
-    if (levels_.size() != 3) tier.fail("dx_levels", "needs exactly three spacings (coarse to fine, ratio 2)");
-    for (std::size_t k = 1; k < 3; ++k)
-      if (std::abs(levels_[k - 1].dx / levels_[k].dx - 2.0) > 1e-9) tier.fail("dx_levels", "ratio must be 2");
+    const Real dx = tier.real("dx", io::Bounds::positive());
+    levels_ = {{4.0 * dx}, {2.0 * dx}, {dx}};  // coarse to fine, refinement ratio 2
     // Build once now so that every key of the file is read and validated before any run starts.
     (void)io::build_scene<Dim>(config, levels_.back().dx);
   }

@@ -1,0 +1,235 @@
+// The time-stepping engine: restart and thread-count bit-identity, stability-limit refusal, invalid
+// states stopped with a message naming particle, field, step and time, and bad scene files.
+#include <sph/io/run_case.hpp>
+#include <sph/io/scene.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+namespace {
+
+using sph::Index;
+using sph::Simulation;
+using testing::HasSubstr;
+
+// A small dam break: 10 x 20 water particles in a tank with no-slip walls.
+const char* kScene = R"(
+dimension = 2
+gravity = [0.0, -9.81]
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [-0.05, -0.05]
+hi = [0.45, 0.40]
+periodic = [false, false]
+[time]
+dt = 1e-4
+adaptive = false
+end = 0.1
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+eos = "tait"
+nu = 1e-6
+alpha = 0.05
+beta = 0.0
+xsph = 0.1
+hydrostatic_level = 0.2
+[[fluid.block]]
+box = [0.0, 0.0, 0.1, 0.2]
+[[boundary]]
+name = "tank"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = true
+[[boundary.wall]]
+box = [0.0, 0.0, 0.4, 0.0]
+pad = [3, 3, 3, 0]
+normal = [0.0, 1.0]
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, 0.3]
+pad = [3, 0, 0, 0]
+normal = [1.0, 0.0]
+)";
+
+constexpr double kDx = 0.01;
+
+std::unique_ptr<Simulation<2>> make(const std::string& text = kScene) {
+  auto config = sph::io::Config::parse(text, "scene.toml");
+  auto scene = sph::io::build_scene<2>(config, kDx);
+  config.check_all_used();
+  scene.sim->initialise();
+  return std::move(scene.sim);
+}
+
+void run_steps(Simulation<2>& sim, int n) {
+  for (int k = 0; k < n; ++k) sim.step();
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_identical(const Simulation<2>& a, const Simulation<2>& b) {
+  ASSERT_EQ(a.step_count(), b.step_count());
+  const double ta = a.time(), tb = b.time();
+  EXPECT_EQ(std::memcmp(&ta, &tb, sizeof(double)), 0);
+  const auto& p = a.fluids()[0].particles;
+  const auto& q = b.fluids()[0].particles;
+  EXPECT_TRUE(same_bits(p.x, q.x));
+  EXPECT_TRUE(same_bits(p.v, q.v));
+  EXPECT_TRUE(same_bits(p.rho, q.rho));
+  EXPECT_TRUE(same_bits(p.pressure, q.pressure));
+  EXPECT_TRUE(same_bits(p.dvdt, q.dvdt));
+  EXPECT_TRUE(same_bits(a.boundaries()[0].particles.pressure, b.boundaries()[0].particles.pressure));
+  EXPECT_EQ(std::memcmp(a.boundaries()[0].force.data(), b.boundaries()[0].force.data(), 2 * sizeof(double)), 0);
+}
+
+TEST(Simulation, MovesAndStaysFinite) {
+  auto sim = make();
+  const auto y0 = sim->fluids()[0].particles.x[0][1];
+  run_steps(*sim, 50);
+  EXPECT_GT(sim->kinetic_energy(), 0.0);
+  EXPECT_NE(sim->fluids()[0].particles.x[0][1], y0);
+  // The tank carries (roughly) the weight of the water at the start of the collapse.
+  EXPECT_LT(sim->boundaries()[0].force[1], 0.0);
+}
+
+TEST(Simulation, RestartFromCheckpointIsBitIdentical) {
+  const auto dir = std::filesystem::temp_directory_path() / "sph_test_restart";
+  std::filesystem::create_directories(dir);
+  const auto cp = dir / "checkpoint.h5";
+  auto straight = make();
+  run_steps(*straight, 40);
+
+  auto first = make();
+  run_steps(*first, 20);
+  sph::io::save_checkpoint(cp, *first, kScene);
+  auto resumed = make();
+  sph::io::load_checkpoint(cp, *resumed, kScene);
+  run_steps(*resumed, 20);
+  expect_identical(*straight, *resumed);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, CheckpointOfAnotherCaseFileIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / "sph_test_restart2";
+  std::filesystem::create_directories(dir);
+  const auto cp = dir / "checkpoint.h5";
+  auto sim = make();
+  sph::io::save_checkpoint(cp, *sim, kScene);
+  auto other = make();
+  try {
+    sph::io::load_checkpoint(cp, *other, std::string(kScene) + "\n# changed\n");
+    FAIL() << "a checkpoint of another case file was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), HasSubstr("different case file"));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Simulation, OneAndTwoThreadsGiveTheSameBits) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = make();
+  run_steps(*one, 30);
+  omp_set_num_threads(2);
+  auto two = make();
+  run_steps(*two, 30);
+  omp_set_num_threads(saved);
+  expect_identical(*one, *two);
+}
+
+TEST(Simulation, TimeStepAboveTheCflLimitIsRefused) {
+  std::string text = kScene;
+  text.replace(text.find("dt = 1e-4"), 9, "dt = 1e-2");
+  try {
+    make(text);
+    FAIL() << "dt = 1e-2 s was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exceeds the CFL limit"));
+    EXPECT_THAT(e.what(), HasSubstr("c0 = 20"));
+  }
+}
+
+TEST(Simulation, AdaptiveStepTakesTheLimit) {
+  std::string text = kScene;
+  text.replace(text.find("dt = 1e-4"), 9, "dt = 1e-2");
+  text.replace(text.find("adaptive = false"), 16, "adaptive = true");
+  auto sim = make(text);
+  EXPECT_NEAR(sim->dt(), 0.25 * 1.2 * kDx / 20.0, 1e-12);
+}
+
+TEST(Simulation, NonFiniteStateStopsWithParticleFieldStepAndTime) {
+  auto sim = make();
+  run_steps(*sim, 3);
+  const auto good = sim->fluids()[0].particles.x;
+  sim->fluids()[0].particles.v[7][0] = std::nan("");
+  try {
+    sim->step();
+    FAIL() << "a NaN velocity went unnoticed";
+  } catch (const sph::SimulationError& e) {
+    // The NaN reaches the neighbours of particle 7 within the step; the first bad particle is named.
+    EXPECT_THAT(e.what(), HasSubstr("non-finite"));
+    EXPECT_THAT(e.what(), HasSubstr("of particle "));
+    EXPECT_THAT(e.what(), HasSubstr("set 'water'"));
+    EXPECT_THAT(e.what(), HasSubstr("step 4"));
+    EXPECT_THAT(e.what(), HasSubstr("t = "));
+  }
+  sim->restore_last_good();
+  EXPECT_EQ(sim->step_count(), 3);
+  EXPECT_EQ(sim->fluids()[0].particles.x[0], good[0]);
+}
+
+TEST(Simulation, ParticleLeavingTheDomainStopsTheRun) {
+  auto sim = make();
+  sim->fluids()[0].particles.x[3] = sph::Vec<2>(0.2, 0.45);  // above the domain's top at y = 0.40
+  try {
+    sim->step();
+    FAIL() << "a particle left the domain unnoticed";
+  } catch (const sph::SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("particle 3"));
+    EXPECT_THAT(e.what(), HasSubstr("left the domain"));
+  }
+}
+
+TEST(Scene, BadValuesNameFileKeyAndValue) {
+  auto expect_error = [](const std::string& from, const std::string& to, const std::string& what) {
+    std::string text = kScene;
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    try {
+      make(text);
+      FAIL() << "accepted: " << to;
+    } catch (const sph::io::CaseFileError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("scene.toml"));
+      EXPECT_THAT(e.what(), HasSubstr(what));
+    }
+  };
+  expect_error("c0 = 20.0", "c0 = -20.0", "fluid[0].c0");
+  expect_error("eos = \"tait\"", "eos = \"ideal_gas\"", "not one of: tait, linear");
+  expect_error("h_over_dx = 1.2", "h_over_dx = \"1.2\"", "kernel.h_over_dx");
+  expect_error("condition = \"no_slip\"", "condition = \"sticky\"", "boundary[0].condition");
+  expect_error("pad = [3, 0, 0, 0]", "pad = [3, 0]", "needs 4 layer counts");
+  expect_error("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 0.0]", "must have 2 components");
+  expect_error("xsph = 0.1", "xsph = 0.1\nxspf = 0.2", "unknown key fluid[0].xspf");
+}
+
+}  // namespace
