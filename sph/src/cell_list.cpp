@@ -1,4 +1,5 @@
 #include <sph/neighbors/cell_list.hpp>
+#include <sph/scheme/for_each_pair.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -132,7 +133,7 @@ NeighborList CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries
   };
 
   // Pass 1: count; pass 2: fill. Each row is written by one thread only: identical for any thread count.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nq >= parallel_threshold)
   for (Index i = 0; i < nq; ++i) {
     Index count = 0;
     scan(i, [&](Index) { ++count; });
@@ -140,7 +141,7 @@ NeighborList CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries
   }
   for (Index i = 0; i < nq; ++i) offsets[static_cast<std::size_t>(i) + 1] += offsets[static_cast<std::size_t>(i)];
   std::vector<Index> ids(static_cast<std::size_t>(offsets.back()));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nq >= parallel_threshold)
   for (Index i = 0; i < nq; ++i) {
     Index at = offsets[static_cast<std::size_t>(i)];
     scan(i, [&](Index k) { ids[static_cast<std::size_t>(at++)] = sorted_[static_cast<std::size_t>(k)]; });

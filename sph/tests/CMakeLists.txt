@@ -3,3 +3,4 @@ file(GLOB SPH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.
 add_executable(sph_unit_tests ${SPH_TEST_SOURCES})
 target_link_libraries(sph_unit_tests PRIVATE sph::sph GTest::gtest_main GTest::gmock)
 gtest_discover_tests(sph_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+target_compile_definitions(sph_unit_tests PRIVATE SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -394,9 +394,9 @@ TEST(Neighbors, ResultsAreBitIdenticalOnOneAndTwoThreads) {
   EXPECT_GT(*std::min_element(rho1.begin(), rho1.end()), 0.0);
 
   // for_each_particle visits each index exactly once on two threads.
-  std::vector<int> hits(1000, 0);
-  sph::for_each_particle(1000, [&](Index i) { ++hits[static_cast<std::size_t>(i)]; });
-  EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), 1000);
+  std::vector<int> hits(10000, 0);
+  sph::for_each_particle(10000, [&](Index i) { ++hits[static_cast<std::size_t>(i)]; });
+  EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), 10000);
 #endif
 }
 

@@ -2,6 +2,7 @@
 // states stopped with a message naming particle, field, step and time, and bad scene files.
 #include <sph/io/run_case.hpp>
 #include <sph/io/scene.hpp>
+#include <sph/scheme/for_each_pair.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -69,9 +70,9 @@ normal = [1.0, 0.0]
 
 constexpr double kDx = 0.01;
 
-std::unique_ptr<Simulation<2>> make(const std::string& text = kScene) {
+std::unique_ptr<Simulation<2>> make(const std::string& text = kScene, double dx = kDx) {
   auto config = sph::io::Config::parse(text, "scene.toml");
-  auto scene = sph::io::build_scene<2>(config, kDx);
+  auto scene = sph::io::build_scene<2>(config, dx);
   config.check_all_used();
   scene.sim->initialise();
   return std::move(scene.sim);
@@ -146,12 +147,17 @@ TEST(Simulation, CheckpointOfAnotherCaseFileIsRefused) {
 
 TEST(Simulation, OneAndTwoThreadsGiveTheSameBits) {
   const int saved = omp_get_max_threads();
+  // 50 x 100 = 5000 water particles: above sph::parallel_threshold, so the loops really run on 2 threads.
+  const double dx = 0.002;
+  std::string text = kScene;
+  text.replace(text.find("dt = 1e-4"), 9, "dt = 2e-5");
+  ASSERT_GT(make(text, dx)->fluids()[0].particles.size(), sph::parallel_threshold);
   omp_set_num_threads(1);
-  auto one = make();
-  run_steps(*one, 30);
+  auto one = make(text, dx);
+  run_steps(*one, 10);
   omp_set_num_threads(2);
-  auto two = make();
-  run_steps(*two, 30);
+  auto two = make(text, dx);
+  run_steps(*two, 10);
   omp_set_num_threads(saved);
   expect_identical(*one, *two);
 }

@@ -9,11 +9,15 @@
 
 namespace sph {
 
+/// Loops over fewer items than this run on one thread: below it the cost of waking the team exceeds the
+/// work (a few microseconds per parallel region, much more when the machine is oversubscribed).
+inline constexpr Index parallel_threshold = 4096;
+
 /// Calls `pair(i, j)` for every neighbour j of every i, in row order; parallel over i.
 template <class PairFn>
 void for_each_pair(const NeighborList& nl, PairFn&& pair) {
   const Index n = nl.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (Index i = 0; i < n; ++i) {
     const Index* row = nl.row(i);
     const Index m = nl.num_neighbors(i);
@@ -26,14 +30,14 @@ void for_each_pair(const NeighborList& nl, PairFn&& pair) {
 template <class ParticleFn>
 void for_each_particle_row(const NeighborList& nl, ParticleFn&& particle) {
   const Index n = nl.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (Index i = 0; i < n; ++i) particle(i, nl.row(i), nl.num_neighbors(i));
 }
 
 /// Calls `fn(i)` for i in [0, n), parallel (per-particle updates: EOS, integrator, constitutive law).
 template <class Fn>
 void for_each_particle(Index n, Fn&& fn) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (Index i = 0; i < n; ++i) fn(i);
 }
 
