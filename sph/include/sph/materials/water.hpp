@@ -39,7 +39,12 @@ class Water {
 
   Real pressure(Real rho) const {
     if (p_.eos == EquationOfState::linear) return p_.c0 * p_.c0 * (rho - p_.rho0);
-    return B_ * (std::pow(rho / p_.rho0, p_.gamma) - 1.0);
+    const Real r = rho / p_.rho0;
+    if (p_.gamma == 7.0) {  // the usual exponent: three multiplications instead of pow
+      const Real r2 = r * r;
+      return B_ * (r2 * r2 * r2 * r - 1.0);
+    }
+    return B_ * (std::pow(r, p_.gamma) - 1.0);
   }
 
   /// Inverse of `pressure`: the density at which the EOS gives p.

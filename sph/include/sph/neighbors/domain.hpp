@@ -24,9 +24,16 @@ struct Domain {
     return true;
   }
 
+  bool any_periodic() const {
+    for (int a = 0; a < Dim; ++a)
+      if (periodic[a]) return true;
+    return false;
+  }
+
   /// x_i - x_j, wrapped to the nearest periodic image along periodic axes.
   Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
     Vec<Dim> d = xi - xj;
+    if (!any_periodic()) return d;
     for (int a = 0; a < Dim; ++a) {
       if (periodic[a]) {
         const Real L = hi[a] - lo[a];
