@@ -2,10 +2,12 @@
 ///   sph verify [--tier quick|full] [--case NAME]... [--case-file FILE.toml] [--report DIR] [--threads N]
 ///   sph run CASE.toml [--out DIR] [--threads N] [--restart CHECKPOINT] [--tier quick|full] [--end T]
 ///   sph list
+///   sph point MATERIAL.toml [--out FILE.csv]
 #include "case.hpp"
 #include "runner.hpp"
 
 #include <sph/io/run_case.hpp>
+#include <sph/materials/material_point.hpp>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -54,6 +56,11 @@ int main(int argc, char** argv) {
   run->add_option("--end", end_time, "stop at this time instead of [time] end [s]");
   run->add_flag("--quiet", ropt.quiet, "no progress lines");
 
+  std::string point_file, point_out;
+  auto* point = app.add_subcommand("point", "material-point test: integrate a material along a strain path, write CSV");
+  point->add_option("material_file", point_file, "material and path (TOML)")->required()->check(CLI::ExistingFile);
+  point->add_option("--out", point_out, "CSV file (default: <material file stem>.csv here)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -73,6 +80,22 @@ int main(int argc, char** argv) {
       if (end_time > 0.0) ropt.end_time = end_time;
       const auto steps = sph::io::run_case(run_file, ropt);
       std::cout << fmt::format("done: {} steps; output in {}\n", steps, ropt.out_dir.string());
+      return 0;
+    }
+    if (*point) {
+      const auto setup = sph::load_material_point(point_file);
+      const auto rows = sph::run_material_point(setup.material, setup.path);
+      if (point_out.empty()) point_out = std::filesystem::path(point_file).stem().string() + ".csv";
+      const std::string material = sph::describe(setup.material), path = sph::describe(setup.path);
+      sph::write_material_point_csv(point_out, rows,
+                                    {"sph point " + point_file, "material: " + material, "path: " + path});
+      const auto& last = rows.back();
+      std::cout << fmt::format("material: {}\npath: {}\n", material, path);
+      std::cout << fmt::format(
+          "final: sxy = {:.6g} Pa, syy = {:.6g} Pa, p = {:.6g} Pa, sqrt(J2) = {:.6g} Pa, f = {:.3g} Pa, "
+          "yielded = {}\n",
+          last.stress(0, 1), last.stress(1, 1), last.p, last.sqrt_j2, last.f, last.yielded);
+      std::cout << fmt::format("done: {} steps; {} rows in {}\n", setup.path.steps, rows.size(), point_out);
       return 0;
     }
     if (*verify) {

@@ -1,0 +1,172 @@
+#include <sph/materials/drucker_prager.hpp>
+#include <sph/materials/invariants.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace sph {
+
+namespace {
+
+/// "On the yield surface" tolerance relative to k_c + alpha_phi |I1| + sqrt(J2): the previous step's return
+/// leaves f = 0 only to rounding, and a point a few ulps inside must still count as plastic.
+constexpr Real kOnSurface = 1e-12;
+
+Real radians(Real deg) { return deg * pi / 180.0; }
+
+}  // namespace
+
+std::string_view to_string(DpFit fit) {
+  switch (fit) {
+    case DpFit::plane_strain_associated:
+      return "plane_strain_associated";
+    case DpFit::plane_strain_nonassociated:
+      return "plane_strain_nonassociated";
+    case DpFit::inner_cone:
+      return "inner_cone";
+    case DpFit::outer_cone:
+      return "outer_cone";
+  }
+  throw std::invalid_argument(fmt::format("fit = {} is not a DpFit", static_cast<int>(fit)));
+}
+
+const std::vector<std::string>& dp_fit_names() {
+  static const std::vector<std::string> names = {
+      std::string(to_string(DpFit::plane_strain_associated)), std::string(to_string(DpFit::plane_strain_nonassociated)),
+      std::string(to_string(DpFit::inner_cone)), std::string(to_string(DpFit::outer_cone))};
+  return names;
+}
+
+DpFit parse_dp_fit(std::string_view name) {
+  for (const DpFit f :
+       {DpFit::plane_strain_associated, DpFit::plane_strain_nonassociated, DpFit::inner_cone, DpFit::outer_cone})
+    if (to_string(f) == name) return f;
+  throw std::invalid_argument(
+      fmt::format("fit = \"{}\" is not a Drucker-Prager fit; valid: {}", name, fmt::join(dp_fit_names(), ", ")));
+}
+
+DpConstants dp_constants(DpFit fit, Real angle_deg, Real cohesion) {
+  const Real a = radians(angle_deg);
+  const Real sin_a = std::sin(a);
+  const Real cos_a = std::cos(a);
+  switch (fit) {
+    case DpFit::plane_strain_associated: {  // paper Eqs. 31-32 (Eq. 34 for psi)
+      const Real t = std::tan(a);
+      const Real d = std::sqrt(9.0 + 12.0 * t * t);
+      return {t / d, 3.0 * cohesion / d};
+    }
+    case DpFit::plane_strain_nonassociated:
+      return {sin_a / 3.0, cohesion * cos_a};
+    case DpFit::inner_cone: {
+      const Real d = std::sqrt(3.0) * (3.0 + sin_a);
+      return {2.0 * sin_a / d, 6.0 * cohesion * cos_a / d};
+    }
+    case DpFit::outer_cone: {
+      const Real d = std::sqrt(3.0) * (3.0 - sin_a);
+      return {2.0 * sin_a / d, 6.0 * cohesion * cos_a / d};
+    }
+  }
+  throw std::invalid_argument(fmt::format("fit = {} is not a DpFit", static_cast<int>(fit)));
+}
+
+DruckerPrager::DruckerPrager(const DruckerPragerParams& p) : params_(p), moduli_(elastic_moduli(p.E, p.nu, name)) {
+  // Written as !(x >= lo) so that NaN (a parameter left unset) fails too.
+  if (!(p.phi_deg >= 0.0)) throw std::invalid_argument(fmt::format("{}: phi_deg = {} must be >= 0", name, p.phi_deg));
+  if (!(p.phi_deg < 90.0)) throw std::invalid_argument(fmt::format("{}: phi_deg = {} must be < 90", name, p.phi_deg));
+  if (!(p.c >= 0.0)) throw std::invalid_argument(fmt::format("{}: c = {} must be >= 0", name, p.c));
+  if (!std::isfinite(p.c)) throw std::invalid_argument(fmt::format("{}: c = {} must be finite", name, p.c));
+  if (!(p.psi_deg >= 0.0)) throw std::invalid_argument(fmt::format("{}: psi_deg = {} must be >= 0", name, p.psi_deg));
+  if (!(p.psi_deg <= p.phi_deg))
+    throw std::invalid_argument(fmt::format("{}: psi_deg = {} must be <= phi_deg = {}", name, p.psi_deg, p.phi_deg));
+  if (p.phi_deg == 0.0 && p.c == 0.0)
+    throw std::invalid_argument(fmt::format("{}: phi_deg = 0 and c = 0 leave no shear strength", name));
+  const DpConstants strength = dp_constants(p.fit, p.phi_deg, p.c);
+  alpha_phi_ = strength.alpha;
+  k_c_ = strength.k;
+  alpha_psi_ = dp_constants(p.fit, p.psi_deg, 0.0).alpha;
+}
+
+Real DruckerPrager::apex_i1() const {
+  return alpha_phi_ > 0.0 ? k_c_ / alpha_phi_ : std::numeric_limits<Real>::infinity();
+}
+
+Real DruckerPrager::yield_function(const Tensor3& stress) const {
+  return drucker_prager_yield(stress, alpha_phi_, k_c_);
+}
+
+Real DruckerPrager::plastic_multiplier(const Tensor3& stress, const Tensor3& strain_rate) const {
+  const Tensor3 s = deviator(stress);
+  const Real sqrt_j2 = std::sqrt(0.5 * double_dot(s, s));
+  if (!(sqrt_j2 > 0.0)) return 0.0;
+  const Real K = moduli_.K;
+  const Real G = moduli_.G;
+  // Paper Eq. 36 as corrected in REFERENCE.md (s:eps_dot in the numerator).
+  return (3.0 * alpha_phi_ * K * strain_rate.trace() + (G / sqrt_j2) * double_dot(s, strain_rate)) /
+         (9.0 * alpha_phi_ * alpha_psi_ * K + G);
+}
+
+Tensor3 DruckerPrager::return_to_surface(const Tensor3& stress) const {
+  Real i1 = stress.trace();
+  Tensor3 s = deviator(stress);
+  const Real sqrt_j2 = std::sqrt(0.5 * double_dot(s, s));
+  if (sqrt_j2 + alpha_phi_ * i1 - k_c_ <= 0.0) return stress;  // inside or on the cone: unchanged
+  // 1. Tension cracking (Bui 2008): beyond the apex, sigma_ii -= (I1 - k_c/alpha_phi)/3, i.e. I1 = k_c/alpha_phi.
+  if (params_.tension_cracking && alpha_phi_ > 0.0 && -alpha_phi_ * i1 + k_c_ < 0.0) i1 = k_c_ / alpha_phi_;
+  // 2. Stress-scaling back (Bui 2008): s -> r s with r = (-alpha_phi I1 + k_c)/sqrt(J2) when that is < 1.
+  //    The radius is clamped at 0 for points beyond the apex when tension cracking is off.
+  const Real radius = std::max(Real{0}, -alpha_phi_ * i1 + k_c_);
+  if (radius < sqrt_j2) s *= radius / sqrt_j2;
+  return s + (i1 / 3.0) * Tensor3::Identity();
+}
+
+Tensor3 DruckerPrager::update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
+                              DpState& state) const {
+  const Real K = moduli_.K;
+  const Real G = moduli_.G;
+  const Real i1 = stress.trace();
+  const Tensor3 s = deviator(stress);
+  const Real sqrt_j2 = std::sqrt(0.5 * double_dot(s, s));
+
+  // Elastic predictor and Jaumann terms: paper Eq. 35 without its plastic term.
+  Tensor3 rate = hooke_rate(strain_rate, moduli_) + jaumann_spin_terms(stress, spin);
+
+  // Plastic corrector, paper Eq. 35, with lambda_dot from the corrected Eq. 36, on the surface and loading.
+  Real lambda_dot = 0.0;
+  const Real f = sqrt_j2 + alpha_phi_ * i1 - k_c_;
+  if (sqrt_j2 > 0.0 && f >= -kOnSurface * (k_c_ + alpha_phi_ * std::abs(i1) + sqrt_j2)) {
+    const Real l = (3.0 * alpha_phi_ * K * strain_rate.trace() + (G / sqrt_j2) * double_dot(s, strain_rate)) /
+                   (9.0 * alpha_phi_ * alpha_psi_ * K + G);
+    if (l > 0.0) {
+      lambda_dot = l;
+      rate -= l * ((3.0 * K * alpha_psi_) * Tensor3::Identity() + (G / sqrt_j2) * s);
+    }
+  }
+
+  // Explicit (forward Euler) step, then the return to the surface.
+  const Tensor3 trial = stress + dt * rate;
+  const Tensor3 out = return_to_surface(trial);
+
+  // Plastic strain of this step: flow rule (paper Eq. 24 with Eq. 33) plus the strain that stands for the
+  // return's stress correction under Hooke's law.
+  Tensor3 d_eps_p = Tensor3::Zero();
+  if (lambda_dot > 0.0) d_eps_p += (dt * lambda_dot) * (alpha_psi_ * Tensor3::Identity() + s / (2.0 * sqrt_j2));
+  const Tensor3 correction = out - trial;
+  const bool returned = (correction.array() != 0.0).any();
+  if (returned) d_eps_p -= deviator(correction) / (2.0 * G) + (correction.trace() / (9.0 * K)) * Tensor3::Identity();
+
+  state.lambda_dot = lambda_dot;
+  state.plastic = lambda_dot > 0.0 || returned;
+  if (state.plastic) {
+    state.yielded = true;
+    const Tensor3 de = deviator(d_eps_p);
+    state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
+    state.plastic_volumetric_strain += d_eps_p.trace();
+  }
+  return out;
+}
+
+}  // namespace sph
