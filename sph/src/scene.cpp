@@ -1,4 +1,5 @@
 #include <sph/io/scene.hpp>
+#include <sph/materials/material_point.hpp>
 
 #include <fmt/format.h>
 
@@ -98,8 +99,40 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
   scene.sim = std::make_unique<Simulation<Dim>>(domain, make_kernel<Dim>(kernel_name, h), g, time);
 
   const auto fluids = config.tables("fluid");
-  if (fluids.empty()) config.fail("fluid", "at least one [[fluid]] table is required");
+  const auto soils = config.tables("soil");
+  if (fluids.empty() && soils.empty()) config.fail("fluid", "at least one [[fluid]] or [[soil]] table is required");
   Real rho_wall = 0.0;
+  for (const auto& sc : soils) {
+    const auto name = sc.string("name");
+    const Real rho0 = sc.real("rho0", Bounds::positive());
+    auto material = [&]() -> PointMaterial {
+      try {
+        return read_point_material(sc.table("material"));
+      } catch (const std::invalid_argument& e) {
+        sc.fail("material", e.what());
+      }
+    }();
+    const Real alpha = sc.real("alpha", Bounds::non_negative());
+    const Real beta = sc.real("beta", Bounds::non_negative());
+    const Real xsph = sc.real("xsph", Bounds::closed(0.0, 1.0));
+    SoilSet<Dim> set{ParticleSet<Dim>(name), std::move(material), alpha, beta, xsph, {}, rho0};
+    const auto s0 = sc.reals("initial_stress");
+    if (s0.size() != 3) sc.fail("initial_stress", "needs the three normal stresses [sxx, syy, szz] in Pa");
+    Tensor3 sigma0 = Tensor3::Zero();
+    for (int d = 0; d < 3; ++d) sigma0(d, d) = s0[static_cast<std::size_t>(d)];
+    if (rho_wall == 0.0 && fluids.empty()) rho_wall = set.rho0;
+    const auto blocks = sc.tables("block");
+    if (blocks.empty()) sc.fail("block", "at least one [[soil.block]] with box = [...] is required");
+    for (const auto& bc : blocks) {
+      const auto [lo, hi] = box<Dim>(bc, "box", bc.reals("box"));
+      for (const auto& x : fill_box<Dim>(lo, hi, dx)) {
+        const Index i = set.particles.add(x, set.rho0 * std::pow(dx, Dim), set.rho0);
+        set.particles.stress[static_cast<std::size_t>(i)] = sigma0;
+        set.particles.pressure[static_cast<std::size_t>(i)] = -sigma0.trace() / 3.0;
+      }
+    }
+    scene.sim->add_soil(std::move(set));
+  }
   for (const auto& fc : fluids) {
     WaterParams wp;
     wp.rho0 = fc.real("rho0", Bounds::positive());

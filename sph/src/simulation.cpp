@@ -34,9 +34,18 @@ Index Simulation<Dim>::add_boundary(BoundarySet<Dim> set) {
 }
 
 template <int Dim>
+Index Simulation<Dim>::add_soil(SoilSet<Dim> set) {
+  set.state.resize(static_cast<std::size_t>(set.particles.size()));
+  soils_.push_back(std::move(set));
+  return static_cast<Index>(soils_.size()) - 1;
+}
+
+template <int Dim>
 Real Simulation<Dim>::max_speed() const {
   Real vmax = 0.0;
   for (const auto& f : fluids_)
+    for (const auto& v : f.particles.v) vmax = std::max(vmax, v.norm());
+  for (const auto& f : soils_)
     for (const auto& v : f.particles.v) vmax = std::max(vmax, v.norm());
   return vmax;
 }
@@ -45,6 +54,8 @@ template <int Dim>
 Real Simulation<Dim>::kinetic_energy() const {
   Real e = 0.0;
   for (const auto& f : fluids_)
+    for (Index i = 0; i < f.particles.size(); ++i) e += 0.5 * f.particles.mass[i] * f.particles.v[i].squaredNorm();
+  for (const auto& f : soils_)
     for (Index i = 0; i < f.particles.size(); ++i) e += 0.5 * f.particles.mass[i] * f.particles.v[i].squaredNorm();
   return e;
 }
@@ -64,6 +75,12 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
               fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
                           f.particles.name()));
   }
+  for (const auto& f : soils_) {
+    const Real c = f.sound_speed();
+    tighten(lim, fac.cfl * h_ / (c + vmax), "CFL",
+            fmt::format("{} * h / (c + max|v|) with h = {} m, c = sqrt((K + 4G/3)/rho0) = {} m/s, max|v| = {} m/s ({})",
+                        fac.cfl, h_, c, vmax, f.particles.name()));
+  }
   const Real g = gravity_.norm();
   if (g > 0.0)
     tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
@@ -73,13 +90,15 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
 
 template <int Dim>
 void Simulation<Dim>::initialise() {
-  if (fluids_.empty()) throw std::invalid_argument("simulation has no fluid set");
-  for (const auto& f : fluids_)
-    for (Index i = 0; i < f.particles.size(); ++i)
-      if (!domain_.contains(f.particles.x[i]))
+  if (fluids_.empty() && soils_.empty()) throw std::invalid_argument("simulation has no fluid or soil set");
+  auto inside = [&](const ParticleSet<Dim>& p) {
+    for (Index i = 0; i < p.size(); ++i)
+      if (!domain_.contains(p.x[i]))
         throw std::invalid_argument(fmt::format("particle {} of set '{}' at ({}) starts outside the domain", i,
-                                                f.particles.name(), fmt::join(f.particles.x[i].data(),
-                                                                              f.particles.x[i].data() + Dim, ", ")));
+                                                p.name(), fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
+  };
+  for (const auto& f : fluids_) inside(f.particles);
+  for (const auto& f : soils_) inside(f.particles);
   const auto lim = stable_dt();
   if (time_control_.adaptive) dt_ = std::min(time_control_.dt, lim.dt);
   else if (dt_ > lim.dt)
@@ -109,10 +128,25 @@ void Simulation<Dim>::build_neighbors() {
   }
   for (std::size_t b = 0; b < nb; ++b)
     for (std::size_t s = 0; s < nf; ++s) bf_[b][s] = fluid_cells[s].build_neighbors(boundaries_[b].particles.x);
+
+  const auto ns = soils_.size();
+  std::vector<CellList<Dim>> soil_cells;
+  soil_cells.reserve(ns);
+  for (const auto& f : soils_) soil_cells.emplace_back(domain_, radius, f.particles.x);
+  ss_.assign(ns, std::vector<NeighborList>(ns));
+  sb_.assign(ns, std::vector<NeighborList>(nb));
+  bs_.assign(nb, std::vector<NeighborList>(ns));
+  for (std::size_t a = 0; a < ns; ++a) {
+    for (std::size_t s = 0; s < ns; ++s) ss_[a][s] = soil_cells[s].build_neighbors(soils_[a].particles.x);
+    for (std::size_t b = 0; b < nb; ++b) sb_[a][b] = boundary_cells[b].build_neighbors(soils_[a].particles.x);
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    for (std::size_t s = 0; s < ns; ++s) bs_[b][s] = soil_cells[s].build_neighbors(boundaries_[b].particles.x);
 }
 
 template <int Dim>
 void Simulation<Dim>::boundary_from_fluid() {
+  if (fluids_.empty()) return;
   const Water& eos = fluids_.front().water;  // boundary densities follow the first fluid's equation of state
   std::visit(
       [&](const auto& W) {
@@ -181,6 +215,23 @@ inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi,
 template <int Dim>
 inline Vec<Dim> normal_part(const Vec<Dim>& v, const Vec<Dim>& n) {
   return n.dot(v) * n;
+}
+
+}  // namespace
+
+namespace {
+
+/// Force per unit mass of i from neighbour j of a soil set: paper Eq. 11 with the artificial viscosity
+/// inside the sum. `v_av` is v_i - v_j (or the wall-normal part of v_i - v_wall).
+template <int Dim, class K>
+inline Vec<Dim> soil_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, const Tensor3& si,
+                           const Tensor3& sj, const Vec<Dim>& v_av, Real c_mean,
+                           const ArtificialViscosity_Monaghan1992& av) {
+  const Real r2 = xij.squaredNorm();
+  const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
+  const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
+  const Mat<Dim> sum = (si + sj).template topLeftCorner<Dim, Dim>();
+  return mj * ((sum / (rhoi * rhoj)) * gradW - Pi * gradW);
 }
 
 }  // namespace
@@ -307,9 +358,179 @@ void Simulation<Dim>::boundary_forces() {
                                                  2.0 * mu_i, F.water.c0(), av, h2);
               }
             }
+            for (std::size_t s = 0; s < soils_.size(); ++s) {
+              const auto& F = soils_[s];
+              const auto& p = F.particles;
+              const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
+              const Real c = F.sound_speed();
+              const auto& nl = bs_[b][s];
+              const Index* row = nl.row(j);
+              for (Index k = 0; k < nl.num_neighbors(j); ++k) {
+                const Index i = row[k];
+                fw[static_cast<std::size_t>(j)] -=
+                    p.mass[i] * soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]),
+                                                p.rho[i] * w.mass[j] / w.rho[j], p.rho[i], p.rho[i], p.stress[i],
+                                                w.stress[j], normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), c, av);
+              }
+            }
           });
           B.force.setZero();
           for (const auto& f : fw) B.force += f;
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::boundary_from_soil() {
+  if (soils_.empty()) return;
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+          auto& wall = boundaries_[b];
+          auto& w = wall.particles;
+          for_each_particle(w.size(), [&](Index i) {
+            Real sw = 0.0, srg = 0.0;
+            Tensor3 ss = Tensor3::Zero();
+            Vec<Dim> sv = Vec<Dim>::Zero();
+            for (std::size_t s = 0; s < soils_.size(); ++s) {
+              const auto& f = soils_[s].particles;
+              const auto& nl = bs_[b][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
+                const Real Wij = W.W(xij.norm());
+                sw += Wij;
+                ss += Wij * f.stress[j];
+                srg += f.rho[j] * Wij * gravity_.dot(xij);
+                sv += f.v[j] * Wij;
+              }
+            }
+            if (sw > 0.0) {
+              // Adami et al. (2012) Eq. 27 for the isotropic part, applied to the stress (compression negative).
+              w.stress[i] = (ss - srg * Tensor3::Identity()) / sw;
+              const Vec<Dim> vt = sv / sw;
+              if (wall.condition == WallCondition::no_slip) w.vbc[i] = 2.0 * wall.velocity - vt;
+              else {
+                const Vec<Dim>& n = w.normal[i];
+                w.vbc[i] = vt - 2.0 * (vt - wall.velocity).dot(n) * n;
+              }
+            } else {
+              w.stress[i].setZero();
+              if (fluids_.empty()) w.vbc[i] = wall.velocity;
+            }
+          });
+        }
+      },
+      kernel_);
+}
+
+
+template <int Dim>
+void Simulation<Dim>::soil_forces() {
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < soils_.size(); ++a) {
+          auto& F = soils_[a];
+          auto& p = F.particles;
+          const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
+          const Real ci = F.sound_speed();
+          for_each_particle(p.size(), [&](Index i) {
+            Vec<Dim> acc = gravity_;
+            for (std::size_t s = 0; s < soils_.size(); ++s) {
+              const auto& q = soils_[s].particles;
+              const Real c_mean = 0.5 * (ci + soils_[s].sound_speed());
+              const auto& nl = ss_[a][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                acc += soil_force<Dim>(W, domain_.displacement(p.x[i], q.x[j]), q.mass[j], p.rho[i], q.rho[j],
+                                       p.stress[i], q.stress[j], p.v[i] - q.v[j], c_mean, av);
+              }
+            }
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+              const auto& B = boundaries_[b];
+              const auto& w = B.particles;
+              const auto& nl = sb_[a][b];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                // A boundary particle stands for its volume m_w / rho_w of the solid, at the solid's density.
+                acc += soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), p.rho[i] * w.mass[j] / w.rho[j],
+                                       p.rho[i], p.rho[i], p.stress[i], w.stress[j],
+                                       normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), ci, av);
+              }
+            }
+            p.dvdt[i] = acc;
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::soil_rates() {
+  const Real dt = dt_;
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < soils_.size(); ++a) {
+          auto& F = soils_[a];
+          auto& p = F.particles;
+          const bool xsph = F.xsph > 0.0;
+          for_each_particle(p.size(), [&](Index i) {
+            Real drho = 0.0;
+            Mat<Dim> L = Mat<Dim>::Zero();  // L_ab = dv_a / dx_b
+            Vec<Dim> dvx = Vec<Dim>::Zero();
+            const Vec<Dim>& vi = p.v[i];
+            for (std::size_t s = 0; s < soils_.size(); ++s) {
+              const auto& q = soils_[s].particles;
+              const auto& nl = ss_[a][s];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
+                const Real r = xij.norm();
+                const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
+                const Vec<Dim> vij = vi - q.v[j];
+                drho += q.mass[j] * vij.dot(gradW);
+                L -= (q.mass[j] / q.rho[j]) * vij * gradW.transpose();
+                if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
+              }
+            }
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+              const auto& B = boundaries_[b];
+              const auto& w = B.particles;
+              const auto& nl = sb_[a][b];
+              const Index* row = nl.row(i);
+              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+                const Index j = row[k];
+                const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
+                const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
+                const Real Vw = w.mass[j] / w.rho[j];
+                drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
+                // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
+                L -= Vw * (vi - w.vbc[j]) * gradW.transpose();
+              }
+            }
+            p.drhodt[i] = drho;
+            p.vxsph[i] = F.xsph * dvx;
+            const Tensor3 Lf = embed<Dim>(L);
+            const Tensor3 strain_rate = 0.5 * (Lf + Lf.transpose());
+            const Tensor3 spin = 0.5 * (Lf - Lf.transpose());
+            auto& st = F.state[static_cast<std::size_t>(i)];
+            p.stress[i] = std::visit(
+                [&](const auto& m) {
+                  if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DruckerPrager>)
+                    return m.update(p.stress[i], strain_rate, spin, dt, st);
+                  else {
+                    ElasticState es;
+                    return m.update(p.stress[i], strain_rate, spin, dt, es);
+                  }
+                },
+                F.material);
+            p.pressure[i] = -p.stress[i].trace() / 3.0;
+          });
         }
       },
       kernel_);
@@ -321,8 +542,7 @@ void Simulation<Dim>::validate_state() const {
     throw SimulationError(fmt::format("non-finite {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s",
                                       field, i, p.id[i], p.name(), step_, time_));
   };
-  for (const auto& f : fluids_) {
-    const auto& p = f.particles;
+  auto check = [&](const ParticleSet<Dim>& p, bool solid) {
     for (Index i = 0; i < p.size(); ++i) {
       if (!p.x[i].allFinite()) bad(p, i, "position");
       if (!p.v[i].allFinite()) bad(p, i, "velocity");
@@ -331,19 +551,23 @@ void Simulation<Dim>::validate_state() const {
           "non-positive density {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", p.rho[i], i, p.id[i],
           p.name(), step_, time_));
       if (!p.dvdt[i].allFinite()) bad(p, i, "acceleration");
+      if (solid && !p.stress[i].allFinite()) bad(p, i, "stress");
       if (!domain_.contains(p.x[i]))
         throw SimulationError(fmt::format("particle {} (id {}) of set '{}' left the domain at step {}, t = {:.9g} s: "
                                           "x = ({})",
                                           i, p.id[i], p.name(), step_, time_,
                                           fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
     }
-  }
+  };
+  for (const auto& f : fluids_) check(f.particles, false);
+  for (const auto& f : soils_) check(f.particles, true);
 }
 
 template <int Dim>
 void Simulation<Dim>::step() {
   if (!initialised_) throw std::logic_error("Simulation::step called before initialise()");
   backup_.fluids = fluids_;
+  backup_.soils = soils_;
   backup_.boundaries = boundaries_;
   backup_.time = time_;
   backup_.dt = dt_;
@@ -364,14 +588,28 @@ void Simulation<Dim>::step() {
     for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
   }
   boundary_from_fluid();
+  boundary_from_soil();
   fluid_forces();
+  soil_forces();
   boundary_forces();
   for (auto& f : fluids_) {
     auto& p = f.particles;
     for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
   }
+  for (auto& f : soils_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
+  }
   fluid_continuity();
+  soil_rates();  // density and stress from v_{n+1/2}, then the soil moves with the fluids below
   for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for_each_particle(p.size(), [&](Index i) {
+      p.rho[i] += dt * p.drhodt[i];
+      p.x[i] = domain_.wrap(p.x[i] + dt * (p.v[i] + p.vxsph[i]));
+    });
+  }
+  for (auto& f : soils_) {
     auto& p = f.particles;
     for_each_particle(p.size(), [&](Index i) {
       p.rho[i] += dt * p.drhodt[i];
@@ -395,6 +633,7 @@ void Simulation<Dim>::step() {
 template <int Dim>
 void Simulation<Dim>::restore_last_good() {
   fluids_ = backup_.fluids;
+  soils_ = backup_.soils;
   boundaries_ = backup_.boundaries;
   time_ = backup_.time;
   dt_ = backup_.dt;

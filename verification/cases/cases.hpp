@@ -10,5 +10,6 @@ std::unique_ptr<Case> make_kernel_consistency();
 std::unique_ptr<Case> make_approximation_convergence();
 std::unique_ptr<Case> make_hydrostatic_column();
 std::unique_ptr<Case> make_dam_break();
+std::unique_ptr<Case> make_simple_shear();
 
 }  // namespace sph::verify

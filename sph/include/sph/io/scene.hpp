@@ -12,6 +12,9 @@
 ///   [[fluid]]  name, rho0, c0, eos = "tait"|"linear", nu, alpha, beta, xsph,
 ///              hydrostatic_level (optional: initial density in hydrostatic balance below this level)
 ///     [[fluid.block]] box = [x0, y0, x1, y1]
+///   [[soil]]   name, rho0, alpha, beta, xsph, initial_stress = [sxx, syy, szz] (Pa, tension positive)
+///     [soil.material] model = "drucker_prager"|"linear_elastic", E, nu, phi, c, psi, fit (see material_point.hpp)
+///     [[soil.block]] box = [x0, y0, x1, y1]
 ///   [[boundary]] name, condition = "no_slip"|"free_slip", velocity = [vx, vy], record_force = false
 ///     [[boundary.wall]] box = [x0, y0, x1, y1], pad = [l0, b0, r0, t0] (layers of dx added on each side),
 ///                       normal = [nx, ny] (into the fluid)

@@ -28,6 +28,7 @@
 #include <sph/core/particle_set.hpp>
 #include <sph/integrators/time_step.hpp>
 #include <sph/kernels/kernel.hpp>
+#include <sph/materials/material_point.hpp>
 #include <sph/materials/water.hpp>
 #include <sph/neighbors/domain.hpp>
 #include <sph/neighbors/neighbor_list.hpp>
@@ -57,6 +58,28 @@ struct FluidSet {
   Real xsph = 0.0;    ///< XSPH epsilon in [0, 1]
 };
 
+/// A solid (soil) set: stress from a constitutive model (Drucker-Prager or linear elastic), updated from
+/// the SPH velocity gradient L_ab = dv_a/dx_b = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b with the half-step
+/// velocity (Bui et al. 2008, Eqs. 20-21 and §4). Momentum: paper Eq. 11, sum_j m_j (sigma_i + sigma_j) /
+/// (rho_i rho_j) . grad_i W_ij, with the artificial viscosity inside the sum (sound speed sqrt(M/rho0),
+/// M = K + 4G/3 the P-wave modulus).
+template <int Dim>
+struct SoilSet {
+  ParticleSet<Dim> particles;
+  PointMaterial material;
+  Real alpha = 0.0;
+  Real beta = 0.0;
+  Real xsph = 0.0;
+  std::vector<DpState> state;  ///< one per particle (plastic strain measures; unused by linear elastic)
+  Real rho0 = 0.0;
+
+  /// P-wave speed sqrt((K + 4G/3)/rho0): the CFL and artificial-viscosity sound speed.
+  Real sound_speed() const {
+    return std::visit([&](const auto& m) { return std::sqrt((m.bulk_modulus() + 4.0 / 3.0 * m.shear_modulus()) / rho0); },
+                      material);
+  }
+};
+
 template <int Dim>
 struct BoundarySet {
   ParticleSet<Dim> particles;   ///< `normal` must point out of the wall into the fluid
@@ -79,6 +102,7 @@ class Simulation {
 
   Index add_fluid(FluidSet<Dim> set);
   Index add_boundary(BoundarySet<Dim> set);
+  Index add_soil(SoilSet<Dim> set);
 
   /// Validate the set-up and check the time step against the limits; throws std::invalid_argument with
   /// the limit if a fixed dt is too large.
@@ -101,6 +125,8 @@ class Simulation {
 
   std::vector<FluidSet<Dim>>& fluids() { return fluids_; }
   const std::vector<FluidSet<Dim>>& fluids() const { return fluids_; }
+  std::vector<SoilSet<Dim>>& soils() { return soils_; }
+  const std::vector<SoilSet<Dim>>& soils() const { return soils_; }
   std::vector<BoundarySet<Dim>>& boundaries() { return boundaries_; }
   const std::vector<BoundarySet<Dim>>& boundaries() const { return boundaries_; }
 
@@ -120,6 +146,9 @@ class Simulation {
   void fluid_forces();
   void boundary_forces();
   void fluid_continuity();
+  void boundary_from_soil();
+  void soil_forces();
+  void soil_rates();
   void validate_state() const;
   void build_neighbors();
 
@@ -135,8 +164,10 @@ class Simulation {
 
   std::vector<FluidSet<Dim>> fluids_;
   std::vector<BoundarySet<Dim>> boundaries_;
+  std::vector<SoilSet<Dim>> soils_;
   struct Backup {
     std::vector<FluidSet<Dim>> fluids;
+    std::vector<SoilSet<Dim>> soils;
     std::vector<BoundarySet<Dim>> boundaries;
     Real time = 0.0, dt = 0.0;
     std::int64_t step = 0;
@@ -144,6 +175,8 @@ class Simulation {
 
   // Neighbour lists, rebuilt every step: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
   std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
+  // soil s <- soil, soil <- boundary, boundary <- soil.
+  std::vector<std::vector<NeighborList>> ss_, sb_, bs_;
 };
 
 }  // namespace sph
