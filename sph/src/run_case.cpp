@@ -21,6 +21,7 @@ template <int Dim>
 std::vector<MutableParticleBlock> all_state(Simulation<Dim>& sim) {
   std::vector<MutableParticleBlock> blocks;
   for (auto& f : sim.fluids()) blocks.push_back(state_fields(f.particles));
+  for (auto& f : sim.soils()) blocks.push_back(state_fields(f.particles));
   for (auto& b : sim.boundaries()) blocks.push_back(state_fields(b.particles));
   return blocks;
 }
@@ -113,9 +114,11 @@ std::int64_t run_dim(const fs::path& case_file, const RunOptions& opt) {
                      std::vector<ParticleBlock> blocks;
                      std::int32_t k = 0;
                      for (const auto& f : s.fluids()) ids.emplace_back(f.particles.x.size(), k++);
+                     for (const auto& f : s.soils()) ids.emplace_back(f.particles.x.size(), k++);
                      for (const auto& b : s.boundaries()) ids.emplace_back(b.particles.x.size(), k++);
                      k = 0;
                      for (const auto& f : s.fluids()) blocks.push_back(snapshot_fields(f.particles, ids[k++]));
+                     for (const auto& f : s.soils()) blocks.push_back(snapshot_fields(f.particles, ids[k++]));
                      for (const auto& b : s.boundaries()) blocks.push_back(snapshot_fields(b.particles, ids[k++]));
                      const auto file = opt.out_dir / "snapshots" / fmt::format("step_{:09d}.h5", s.step_count());
                      snapshots.push_back(write_snapshot(file, s.time(), s.step_count(), blocks));
