@@ -113,36 +113,66 @@ void Simulation<Dim>::initialise() {
 template <int Dim>
 void Simulation<Dim>::build_neighbors() {
   const Real radius = support_radius(kernel_);
-  const auto nf = fluids_.size(), nb = boundaries_.size();
-  std::vector<CellList<Dim>> fluid_cells, boundary_cells;
-  fluid_cells.reserve(nf);
-  boundary_cells.reserve(nb);
-  for (const auto& f : fluids_) fluid_cells.emplace_back(domain_, radius, f.particles.x);
-  for (const auto& b : boundaries_) boundary_cells.emplace_back(domain_, radius, b.particles.x);
-  ff_.assign(nf, std::vector<NeighborList>(nf));
-  fb_.assign(nf, std::vector<NeighborList>(nb));
-  bf_.assign(nb, std::vector<NeighborList>(nf));
-  for (std::size_t a = 0; a < nf; ++a) {
-    for (std::size_t s = 0; s < nf; ++s) ff_[a][s] = fluid_cells[s].build_neighbors(fluids_[a].particles.x);
-    for (std::size_t b = 0; b < nb; ++b) fb_[a][b] = boundary_cells[b].build_neighbors(fluids_[a].particles.x);
-  }
-  for (std::size_t b = 0; b < nb; ++b)
-    for (std::size_t s = 0; s < nf; ++s) bf_[b][s] = fluid_cells[s].build_neighbors(boundaries_[b].particles.x);
-
-  const auto ns = soils_.size();
-  std::vector<CellList<Dim>> soil_cells;
-  soil_cells.reserve(ns);
-  for (const auto& f : soils_) soil_cells.emplace_back(domain_, radius, f.particles.x);
-  ss_.assign(ns, std::vector<NeighborList>(ns));
-  sb_.assign(ns, std::vector<NeighborList>(nb));
-  bs_.assign(nb, std::vector<NeighborList>(ns));
-  for (std::size_t a = 0; a < ns; ++a) {
-    for (std::size_t s = 0; s < ns; ++s) ss_[a][s] = soil_cells[s].build_neighbors(soils_[a].particles.x);
-    for (std::size_t b = 0; b < nb; ++b) sb_[a][b] = boundary_cells[b].build_neighbors(soils_[a].particles.x);
-  }
-  for (std::size_t b = 0; b < nb; ++b)
-    for (std::size_t s = 0; s < ns; ++s) bs_[b][s] = soil_cells[s].build_neighbors(boundaries_[b].particles.x);
+  auto cells_of = [&](const auto& sets) {
+    std::vector<CellList<Dim>> cells;
+    cells.reserve(sets.size());
+    for (const auto& set : sets) cells.emplace_back(domain_, radius, set.particles.x);
+    return cells;
+  };
+  // lists[a][s]: neighbours in source set s of every particle of destination set a.
+  auto lists = [](const auto& dest, const std::vector<CellList<Dim>>& source_cells) {
+    std::vector<std::vector<NeighborList>> out(dest.size(), std::vector<NeighborList>(source_cells.size()));
+    for (std::size_t a = 0; a < dest.size(); ++a)
+      for (std::size_t s = 0; s < source_cells.size(); ++s)
+        out[a][s] = source_cells[s].build_neighbors(dest[a].particles.x);
+    return out;
+  };
+  const auto fluid_cells = cells_of(fluids_), soil_cells = cells_of(soils_), boundary_cells = cells_of(boundaries_);
+  ff_ = lists(fluids_, fluid_cells);
+  fb_ = lists(fluids_, boundary_cells);
+  bf_ = lists(boundaries_, fluid_cells);
+  ss_ = lists(soils_, soil_cells);
+  sb_ = lists(soils_, boundary_cells);
+  bs_ = lists(boundaries_, soil_cells);
 }
+
+namespace {
+
+/// The force of one neighbour j (fluid or boundary particle) on fluid particle i, per unit mass of i:
+/// pressure (paper Eq. 11 with sigma = -p I), Monaghan 1992 artificial viscosity with `v_av` (v_i - v_j, or
+/// v_i - v_wall: the viscosity then only resists interpenetration) and Morris 1997 laminar viscosity with
+/// `v_visc` (v_i - v_j, or v_i minus the extrapolated no-slip/free-slip velocity). mu_sum = mu_i + mu_j.
+template <int Dim, class K>
+inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, Real pi, Real pj,
+                            const Vec<Dim>& v_av, const Vec<Dim>& v_visc, Real mu_sum, Real c_mean,
+                            const ArtificialViscosity_Monaghan1992& av, Real h2) {
+  const Real r2 = xij.squaredNorm();
+  const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
+  const Real inv_rr = 1.0 / (rhoi * rhoj);
+  const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
+  Vec<Dim> dv = -mj * ((pi + pj) * inv_rr + Pi) * gradW;
+  if (mu_sum > 0.0) dv += (mj * mu_sum * inv_rr * xij.dot(gradW) / (r2 + 0.01 * h2)) * v_visc;
+  return dv;
+}
+
+/// The velocity a boundary particle shows in viscous terms, from the Shepard average vt of its neighbours:
+/// 2 v_b - vt (no-slip: the mean of the two sides is the wall velocity) or vt with its normal part relative to
+/// the wall mirrored (free-slip). Adami, Hu & Adams (2012), Eq. 23.
+template <int Dim>
+inline Vec<Dim> wall_velocity(const BoundarySet<Dim>& wall, const Vec<Dim>& vt, const Vec<Dim>& n) {
+  if (wall.condition == WallCondition::no_slip) return 2.0 * wall.velocity - vt;
+  return vt - 2.0 * (vt - wall.velocity).dot(n) * n;
+}
+
+/// The wall-normal part of a velocity. Against boundary particles the artificial viscosity sees only the
+/// normal approach speed: it is there to stop penetration, and the tangential resistance of a wall is the
+/// laminar viscosity's job (no-slip or free-slip through the extrapolated velocity).
+template <int Dim>
+inline Vec<Dim> normal_part(const Vec<Dim>& v, const Vec<Dim>& n) {
+  return n.dot(v) * n;
+}
+
+}  // namespace
 
 template <int Dim>
 void Simulation<Dim>::boundary_from_fluid() {
@@ -173,12 +203,7 @@ void Simulation<Dim>::boundary_from_fluid() {
             if (sw > 0.0) {
               // a_w = 0: boundary sets move at constant velocity.
               w.pressure[i] = (sp + gravity_.dot(srx)) / sw;
-              const Vec<Dim> vt = sv / sw;
-              if (wall.condition == WallCondition::no_slip) w.vbc[i] = 2.0 * wall.velocity - vt;
-              else {
-                const Vec<Dim>& n = w.normal[i];
-                w.vbc[i] = vt - 2.0 * (vt - wall.velocity).dot(n) * n;
-              }
+              w.vbc[i] = wall_velocity<Dim>(wall, sv / sw, w.normal[i]);
             } else {
               w.pressure[i] = 0.0;
               w.vbc[i] = wall.velocity;
@@ -190,34 +215,6 @@ void Simulation<Dim>::boundary_from_fluid() {
       kernel_);
 }
 
-namespace {
-
-/// The force of one neighbour j (fluid or boundary particle) on fluid particle i, per unit mass of i:
-/// pressure (paper Eq. 11 with sigma = -p I), Monaghan 1992 artificial viscosity with `v_av` (v_i - v_j, or
-/// v_i - v_wall: the viscosity then only resists interpenetration) and Morris 1997 laminar viscosity with
-/// `v_visc` (v_i - v_j, or v_i minus the extrapolated no-slip/free-slip velocity). mu_sum = mu_i + mu_j.
-template <int Dim, class K>
-inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, Real pi, Real pj,
-                            const Vec<Dim>& v_av, const Vec<Dim>& v_visc, Real mu_sum, Real c_mean,
-                            const ArtificialViscosity_Monaghan1992& av, Real h2) {
-  const Real r2 = xij.squaredNorm();
-  const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
-  const Real inv_rr = 1.0 / (rhoi * rhoj);
-  const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
-  Vec<Dim> dv = -mj * ((pi + pj) * inv_rr + Pi) * gradW;
-  if (mu_sum > 0.0) dv += (mj * mu_sum * inv_rr * xij.dot(gradW) / (r2 + 0.01 * h2)) * v_visc;
-  return dv;
-}
-
-/// The wall-normal part of a velocity. Against boundary particles the artificial viscosity sees only the
-/// normal approach speed: it is there to stop penetration, and the tangential resistance of a wall is the
-/// laminar viscosity's job (no-slip or free-slip through the extrapolated velocity).
-template <int Dim>
-inline Vec<Dim> normal_part(const Vec<Dim>& v, const Vec<Dim>& n) {
-  return n.dot(v) * n;
-}
-
-}  // namespace
 
 namespace {
 
@@ -410,12 +407,7 @@ void Simulation<Dim>::boundary_from_soil() {
             if (sw > 0.0) {
               // Adami et al. (2012) Eq. 27 for the isotropic part, applied to the stress (compression negative).
               w.stress[i] = (ss - srg * Tensor3::Identity()) / sw;
-              const Vec<Dim> vt = sv / sw;
-              if (wall.condition == WallCondition::no_slip) w.vbc[i] = 2.0 * wall.velocity - vt;
-              else {
-                const Vec<Dim>& n = w.normal[i];
-                w.vbc[i] = vt - 2.0 * (vt - wall.velocity).dot(n) * n;
-              }
+              w.vbc[i] = wall_velocity<Dim>(wall, sv / sw, w.normal[i]);
             } else {
               w.stress[i].setZero();
               if (fluids_.empty()) w.vbc[i] = wall.velocity;
@@ -592,30 +584,27 @@ void Simulation<Dim>::step() {
   fluid_forces();
   soil_forces();
   boundary_forces();
-  for (auto& f : fluids_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
-  }
-  for (auto& f : soils_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
-  }
+  auto kick = [&](auto& sets) {
+    for (auto& f : sets) {
+      auto& p = f.particles;
+      for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
+    }
+  };
+  kick(fluids_);
+  kick(soils_);
   fluid_continuity();
   soil_rates();  // density and stress from v_{n+1/2}, then the soil moves with the fluids below
-  for (auto& f : fluids_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) {
-      p.rho[i] += dt * p.drhodt[i];
-      p.x[i] = domain_.wrap(p.x[i] + dt * (p.v[i] + p.vxsph[i]));
-    });
-  }
-  for (auto& f : soils_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) {
-      p.rho[i] += dt * p.drhodt[i];
-      p.x[i] = domain_.wrap(p.x[i] + dt * (p.v[i] + p.vxsph[i]));
-    });
-  }
+  auto drift = [&](auto& sets) {
+    for (auto& f : sets) {
+      auto& p = f.particles;
+      for_each_particle(p.size(), [&](Index i) {
+        p.rho[i] += dt * p.drhodt[i];
+        p.x[i] = domain_.wrap(p.x[i] + dt * (p.v[i] + p.vxsph[i]));
+      });
+    }
+  };
+  drift(fluids_);
+  drift(soils_);
   for (auto& b : boundaries_) {
     if (b.velocity.squaredNorm() == 0.0) continue;
     auto& p = b.particles;
