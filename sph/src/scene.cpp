@@ -115,7 +115,8 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     const Real alpha = sc.real("alpha", Bounds::non_negative());
     const Real beta = sc.real("beta", Bounds::non_negative());
     const Real xsph = sc.real("xsph", Bounds::closed(0.0, 1.0));
-    SoilSet<Dim> set{ParticleSet<Dim>(name), std::move(material), alpha, beta, xsph, {}, rho0};
+    SoilSet<Dim> set{ParticleSet<Dim>(name), std::move(material), alpha, beta, xsph, {}, rho0,
+                     sc.real("damping", Bounds::non_negative())};
     const auto s0 = sc.reals("initial_stress");
     if (s0.size() != 3) sc.fail("initial_stress", "needs the three normal stresses [sxx, syy, szz] in Pa");
     Tensor3 sigma0 = Tensor3::Zero();

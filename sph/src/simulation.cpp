@@ -454,7 +454,7 @@ void Simulation<Dim>::soil_forces() {
                                        normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), ci, av);
               }
             }
-            p.dvdt[i] = acc;
+            p.dvdt[i] = acc - F.damping * p.v[i];
           });
         }
       },

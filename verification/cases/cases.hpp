@@ -11,5 +11,6 @@ std::unique_ptr<Case> make_approximation_convergence();
 std::unique_ptr<Case> make_hydrostatic_column();
 std::unique_ptr<Case> make_dam_break();
 std::unique_ptr<Case> make_simple_shear();
+std::unique_ptr<Case> make_geostatic_column();
 
 }  // namespace sph::verify

@@ -12,7 +12,8 @@
 ///   [[fluid]]  name, rho0, c0, eos = "tait"|"linear", nu, alpha, beta, xsph,
 ///              hydrostatic_level (optional: initial density in hydrostatic balance below this level)
 ///     [[fluid.block]] box = [x0, y0, x1, y1]
-///   [[soil]]   name, rho0, alpha, beta, xsph, initial_stress = [sxx, syy, szz] (Pa, tension positive)
+///   [[soil]]   name, rho0, alpha, beta, xsph, damping (1/s, 0 for dynamics),
+///              initial_stress = [sxx, syy, szz] (Pa, tension positive)
 ///     [soil.material] model = "drucker_prager"|"linear_elastic", E, nu, phi, c, psi, fit (see material_point.hpp)
 ///     [[soil.block]] box = [x0, y0, x1, y1]
 ///   [[boundary]] name, condition = "no_slip"|"free_slip", velocity = [vx, vy], record_force = false

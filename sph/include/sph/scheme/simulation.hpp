@@ -72,6 +72,9 @@ struct SoilSet {
   Real xsph = 0.0;
   std::vector<DpState> state;  ///< one per particle (plastic strain measures; unused by linear elastic)
   Real rho0 = 0.0;
+  /// Velocity damping dv/dt -= damping v [1/s], for quasi-static settling (dynamic relaxation, e.g. the
+  /// geostatic stress state before a load is applied). Zero for dynamic runs.
+  Real damping = 0.0;
 
   /// P-wave speed sqrt((K + 4G/3)/rho0): the CFL and artificial-viscosity sound speed.
   Real sound_speed() const {
