@@ -511,6 +511,7 @@ void Simulation<Dim>::soil_rates() {
             const Tensor3 strain_rate = 0.5 * (Lf + Lf.transpose());
             const Tensor3 spin = 0.5 * (Lf - Lf.transpose());
             auto& st = F.state[static_cast<std::size_t>(i)];
+            st.plastic_shear_strain = 0.0;  // the update adds this step's increment only
             p.stress[i] = std::visit(
                 [&](const auto& m) {
                   if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DruckerPrager>)
@@ -521,6 +522,9 @@ void Simulation<Dim>::soil_rates() {
                   }
                 },
                 F.material);
+            // The particle field is the persistent accumulator (checkpointed, so a restart continues it
+            // bit-identically); DpState only carries this step's increment.
+            p.plastic_strain[i] += st.plastic_shear_strain;
             p.pressure[i] = -p.stress[i].trace() / 3.0;
           });
         }

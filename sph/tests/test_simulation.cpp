@@ -239,3 +239,91 @@ TEST(Scene, BadValuesNameFileKeyAndValue) {
 }
 
 }  // namespace
+
+namespace {
+
+// A weak Drucker-Prager layer sheared by a fast plate: it yields within a few hundred steps.
+const char* kShear = R"(
+dimension = 2
+gravity = [0.0, 0.0]
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [0.0, -0.05]
+hi = [0.2, 0.25]
+periodic = [true, false]
+[time]
+dt = 1e-5
+adaptive = false
+end = 1.0
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[soil]]
+name = "soil"
+rho0 = 1800.0
+alpha = 1.0
+beta = 1.0
+xsph = 0.0
+damping = 0.0
+initial_stress = [-10.0e3, -10.0e3, -10.0e3]
+[soil.material]
+model = "drucker_prager"
+E = 15.0e6
+nu = 0.35
+phi = 30.0
+c = 1.0e3
+psi = 0.0
+fit = "plane_strain_associated"
+[[soil.block]]
+box = [0.0, 0.0, 0.2, 0.2]
+[[boundary]]
+name = "base"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, 0.2, 0.0]
+pad = [0, 3, 0, 0]
+normal = [0.0, 1.0]
+[[boundary]]
+name = "plate"
+condition = "no_slip"
+velocity = [1.0, 0.0]
+record_force = true
+[[boundary.wall]]
+box = [0.0, 0.2, 0.2, 0.2]
+pad = [0, 0, 0, 3]
+normal = [0.0, -1.0]
+)";
+
+TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
+  const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
+  std::filesystem::create_directories(dir);
+  const auto cp = dir / "checkpoint.h5";
+  auto straight = make(kShear, 0.02);
+  run_steps(*straight, 400);
+  const auto& eps = straight->soils()[0].particles.plastic_strain;
+  EXPECT_GT(*std::max_element(eps.begin(), eps.end()), 0.0) << "the weak layer should have yielded";
+  EXPECT_LT(straight->boundaries()[1].force[0], 0.0);  // the soil holds the plate back: the force on it points -x
+  auto first = make(kShear, 0.02);
+  run_steps(*first, 200);
+  sph::io::save_checkpoint(cp, *first, kShear);
+  auto resumed = make(kShear, 0.02);
+  sph::io::load_checkpoint(cp, *resumed, kShear);
+  run_steps(*resumed, 200);
+  const auto& a = straight->soils()[0].particles;
+  const auto& b = resumed->soils()[0].particles;
+  EXPECT_TRUE(same_bits(a.x, b.x));
+  EXPECT_TRUE(same_bits(a.v, b.v));
+  EXPECT_TRUE(same_bits(a.stress, b.stress));
+  EXPECT_TRUE(same_bits(a.plastic_strain, b.plastic_strain));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

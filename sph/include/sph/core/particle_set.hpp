@@ -37,6 +37,7 @@ class ParticleSet {
     vxsph.resize(un, Vec<Dim>::Zero());
     normal.resize(un, Vec<Dim>::Zero());
     vbc.resize(un, Vec<Dim>::Zero());
+    plastic_strain.resize(un, 0.0);
     const auto old = id.size();
     id.resize(un, 0);
     for (std::size_t k = old; k < un; ++k) id[k] = static_cast<Index>(k);
@@ -69,6 +70,9 @@ class ParticleSet {
   // neighbours see in viscous terms (Adami et al. 2012 extrapolation). Unused by other sets.
   std::vector<Vec<Dim>> normal;
   std::vector<Vec<Dim>> vbc;
+
+  /// Accumulated equivalent plastic shear strain (solids; the "accumulated shear strain" of the figures).
+  std::vector<Real> plastic_strain;
 
   std::vector<Index> id;           ///< original index, stable under reordering (named in error messages)
 

@@ -13,7 +13,7 @@ MutableParticleBlock state_fields(ParticleSet<Dim>& p) {
               mutable_view("rho", p.rho),       mutable_view("pressure", p.pressure),
               mutable_view("stress", p.stress), mutable_view("dvdt", p.dvdt),   mutable_view("drhodt", p.drhodt),
               mutable_view("vxsph", p.vxsph),   mutable_view("normal", p.normal), mutable_view("vbc", p.vbc),
-              mutable_view("id", p.id)};
+              mutable_view("plastic_strain", p.plastic_strain), mutable_view("id", p.id)};
   return b;
 }
 
@@ -22,7 +22,8 @@ template <int Dim>
 ParticleBlock snapshot_fields(const ParticleSet<Dim>& p, const std::vector<std::int32_t>& set_id) {
   ParticleBlock b{p.name(), {}};
   b.fields = {view("x", p.x),           view("v", p.v),       view("rho", p.rho), view("pressure", p.pressure),
-              view("stress", p.stress), view("id", p.id),     view("set", set_id)};
+              view("stress", p.stress), view("plastic_strain", p.plastic_strain),
+              view("id", p.id),         view("set", set_id)};
   return b;
 }
 
