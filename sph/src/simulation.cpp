@@ -68,8 +68,8 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
   for (const auto& f : fluids_) {
     const Real c0 = f.water.c0();
     tighten(lim, fac.cfl * h_ / (c0 + vmax), "CFL",
-            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s, max|v| = {} m/s ({})", fac.cfl, h_, c0, vmax,
-                        f.particles.name()));
+            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s, max|v| = {} m/s ({})", fac.cfl, h_, c0,
+                        vmax, f.particles.name()));
     if (f.water.nu() > 0.0)
       tighten(lim, fac.viscous * h_ * h_ / f.water.nu(), "viscous",
               fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
@@ -100,12 +100,14 @@ void Simulation<Dim>::initialise() {
   for (const auto& f : fluids_) inside(f.particles);
   for (const auto& f : soils_) inside(f.particles);
   const auto lim = stable_dt();
-  if (time_control_.adaptive) dt_ = std::min(time_control_.dt, lim.dt);
+  if (time_control_.adaptive)
+    dt_ = std::min(time_control_.dt, lim.dt);
   else if (dt_ > lim.dt)
-    throw std::invalid_argument(fmt::format("time step dt = {} s exceeds the {} limit {:.6g} s = {}", dt_, lim.name,
-                                            lim.dt, lim.detail));
+    throw std::invalid_argument(
+        fmt::format("time step dt = {} s exceeds the {} limit {:.6g} s = {}", dt_, lim.name, lim.dt, lim.detail));
   for (auto& f : fluids_)
-    for_each_particle(f.particles.size(), [&](Index i) { f.particles.pressure[i] = f.water.pressure(f.particles.rho[i]); });
+    for_each_particle(f.particles.size(),
+                      [&](Index i) { f.particles.pressure[i] = f.water.pressure(f.particles.rho[i]); });
   validate_state();
   initialised_ = true;
 }
@@ -189,16 +191,14 @@ void Simulation<Dim>::boundary_from_fluid() {
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& f = fluids_[s].particles;
               const auto& nl = bf_[b][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
                 const Real Wij = W.W(xij.norm());
                 sw += Wij;
                 sp += f.pressure[j] * Wij;
                 srx += f.rho[j] * Wij * xij;
                 sv += f.v[j] * Wij;
-              }
+              });
             }
             if (sw > 0.0) {
               // a_w = 0: boundary sets move at constant velocity.
@@ -214,7 +214,6 @@ void Simulation<Dim>::boundary_from_fluid() {
       },
       kernel_);
 }
-
 
 namespace {
 
@@ -253,25 +252,21 @@ void Simulation<Dim>::fluid_forces() {
               const Real mu_sum = mu_i + S.water.nu() * S.water.rho0();
               const Real c_mean = 0.5 * (F.water.c0() + S.water.c0());
               const auto& nl = ff_[a][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> vij = vi - q.v[j];
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
                                         p.pressure[i], q.pressure[j], vij, vij, mu_sum, c_mean, av, h2);
-              }
+              });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = fb_[a][b];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                         p.pressure[i], w.pressure[j], normal_part<Dim>(vi - B.velocity, w.normal[j]),
                                         vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2);
-              }
+              });
             }
             p.dvdt[i] = acc;
           });
@@ -296,15 +291,13 @@ void Simulation<Dim>::fluid_continuity() {
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& q = fluids_[s].particles;
               const auto& nl = ff_[a][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(xi, q.x[j]);
                 const Real r = xij.norm();
                 const Vec<Dim> vij = vi - q.v[j];
                 drho += q.mass[j] * W.dWdr_over_r(r) * vij.dot(xij);
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
-              }
+              });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
@@ -345,15 +338,13 @@ void Simulation<Dim>::boundary_forces() {
               const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
               const Real mu_i = F.water.nu() * F.water.rho0();
               const auto& nl = bf_[b][s];
-              const Index* row = nl.row(j);
-              for (Index k = 0; k < nl.num_neighbors(j); ++k) {
-                const Index i = row[k];
+              for_each_neighbor(nl, j, [&](Index i) {
                 fw[static_cast<std::size_t>(j)] -=
-                    p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i],
-                                                 w.rho[j], p.pressure[i], w.pressure[j],
+                    p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i], w.rho[j],
+                                                 p.pressure[i], w.pressure[j],
                                                  normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), p.v[i] - w.vbc[j],
                                                  2.0 * mu_i, F.water.c0(), av, h2);
-              }
+              });
             }
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& F = soils_[s];
@@ -361,14 +352,12 @@ void Simulation<Dim>::boundary_forces() {
               const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
               const Real c = F.sound_speed();
               const auto& nl = bs_[b][s];
-              const Index* row = nl.row(j);
-              for (Index k = 0; k < nl.num_neighbors(j); ++k) {
-                const Index i = row[k];
+              for_each_neighbor(nl, j, [&](Index i) {
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]),
                                                 p.rho[i] * w.mass[j] / w.rho[j], p.rho[i], p.rho[i], p.stress[i],
                                                 w.stress[j], normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), c, av);
-              }
+              });
             }
           });
           B.force.setZero();
@@ -393,16 +382,14 @@ void Simulation<Dim>::boundary_from_soil() {
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& f = soils_[s].particles;
               const auto& nl = bs_[b][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
                 const Real Wij = W.W(xij.norm());
                 sw += Wij;
                 ss += Wij * f.stress[j];
                 srg += f.rho[j] * Wij * gravity_.dot(xij);
                 sv += f.v[j] * Wij;
-              }
+              });
             }
             if (sw > 0.0) {
               // Adami et al. (2012) Eq. 27 for the isotropic part, applied to the stress (compression negative).
@@ -417,7 +404,6 @@ void Simulation<Dim>::boundary_from_soil() {
       },
       kernel_);
 }
-
 
 template <int Dim>
 void Simulation<Dim>::soil_forces() {
@@ -434,25 +420,21 @@ void Simulation<Dim>::soil_forces() {
               const auto& q = soils_[s].particles;
               const Real c_mean = 0.5 * (ci + soils_[s].sound_speed());
               const auto& nl = ss_[a][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 acc += soil_force<Dim>(W, domain_.displacement(p.x[i], q.x[j]), q.mass[j], p.rho[i], q.rho[j],
                                        p.stress[i], q.stress[j], p.v[i] - q.v[j], c_mean, av);
-              }
+              });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = sb_[a][b];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 // A boundary particle stands for its volume m_w / rho_w of the solid, at the solid's density.
                 acc += soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), p.rho[i] * w.mass[j] / w.rho[j],
                                        p.rho[i], p.rho[i], p.stress[i], w.stress[j],
                                        normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), ci, av);
-              }
+              });
             }
             p.dvdt[i] = acc - F.damping * p.v[i];
           });
@@ -478,9 +460,7 @@ void Simulation<Dim>::soil_rates() {
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& q = soils_[s].particles;
               const auto& nl = ss_[a][s];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
                 const Real r = xij.norm();
                 const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
@@ -488,22 +468,20 @@ void Simulation<Dim>::soil_rates() {
                 drho += q.mass[j] * vij.dot(gradW);
                 L -= (q.mass[j] / q.rho[j]) * vij * gradW.transpose();
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
-              }
+              });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = sb_[a][b];
-              const Index* row = nl.row(i);
-              for (Index k = 0; k < nl.num_neighbors(i); ++k) {
-                const Index j = row[k];
+              for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
                 const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
                 const Real Vw = w.mass[j] / w.rho[j];
                 drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
                 // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
                 L -= Vw * (vi - w.vbc[j]) * gradW.transpose();
-              }
+              });
             }
             p.drhodt[i] = drho;
             p.vxsph[i] = F.xsph * dvx;
@@ -543,16 +521,17 @@ void Simulation<Dim>::validate_state() const {
       if (!p.x[i].allFinite()) bad(p, i, "position");
       if (!p.v[i].allFinite()) bad(p, i, "velocity");
       if (!std::isfinite(p.rho[i])) bad(p, i, "density");
-      if (!(p.rho[i] > 0.0)) throw SimulationError(fmt::format(
-          "non-positive density {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", p.rho[i], i, p.id[i],
-          p.name(), step_, time_));
+      if (!(p.rho[i] > 0.0))
+        throw SimulationError(
+            fmt::format("non-positive density {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", p.rho[i],
+                        i, p.id[i], p.name(), step_, time_));
       if (!p.dvdt[i].allFinite()) bad(p, i, "acceleration");
       if (solid && !p.stress[i].allFinite()) bad(p, i, "stress");
       if (!domain_.contains(p.x[i]))
-        throw SimulationError(fmt::format("particle {} (id {}) of set '{}' left the domain at step {}, t = {:.9g} s: "
-                                          "x = ({})",
-                                          i, p.id[i], p.name(), step_, time_,
-                                          fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
+        throw SimulationError(
+            fmt::format("particle {} (id {}) of set '{}' left the domain at step {}, t = {:.9g} s: "
+                        "x = ({})",
+                        i, p.id[i], p.name(), step_, time_, fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
     }
   };
   for (const auto& f : fluids_) check(f.particles, false);
@@ -569,13 +548,15 @@ void Simulation<Dim>::step() {
   backup_.dt = dt_;
   backup_.step = step_;
 
-  if (time_control_.adaptive) dt_ = std::min(time_control_.dt, stable_dt().dt);
+  if (time_control_.adaptive)
+    dt_ = std::min(time_control_.dt, stable_dt().dt);
   else {
     const auto lim = stable_dt();
     if (dt_ > lim.dt)
-      throw SimulationError(fmt::format("at step {}, t = {:.9g} s the time step dt = {} s exceeds the {} limit {:.6g} s "
-                                        "= {}",
-                                        step_, time_, dt_, lim.name, lim.dt, lim.detail));
+      throw SimulationError(
+          fmt::format("at step {}, t = {:.9g} s the time step dt = {} s exceeds the {} limit {:.6g} s "
+                      "= {}",
+                      step_, time_, dt_, lim.name, lim.dt, lim.detail));
   }
   const Real dt = dt_;
   build_neighbors();

@@ -25,6 +25,14 @@ void for_each_pair(const NeighborList& nl, PairFn&& pair) {
   }
 }
 
+/// Calls `fn(j)` for each neighbour j of particle i, in row order (the inner loop of a gather term).
+template <class Fn>
+inline void for_each_neighbor(const NeighborList& nl, Index i, Fn&& fn) {
+  const Index* row = nl.row(i);
+  const Index m = nl.num_neighbors(i);
+  for (Index k = 0; k < m; ++k) fn(row[k]);
+}
+
 /// Calls `particle(i, row, count)` once per destination particle: the functor loops over its own row
 /// and keeps its accumulators in registers (the form hot physics terms use).
 template <class ParticleFn>
