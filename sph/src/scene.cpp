@@ -115,16 +115,17 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     const Real alpha = sc.real("alpha", Bounds::non_negative());
     const Real beta = sc.real("beta", Bounds::non_negative());
     const Real xsph = sc.real("xsph", Bounds::closed(0.0, 1.0));
-    SoilSet<Dim> set{ParticleSet<Dim>(name),
-                     std::move(material),
-                     alpha,
-                     beta,
-                     xsph,
-                     {},
-                     rho0,
-                     sc.real("damping", Bounds::non_negative()),
-                     ArtificialStress{},
-                     {}};
+    SoilSet<Dim> set{ParticleSet<Dim>(name), std::move(material)};
+    set.alpha = alpha;
+    set.beta = beta;
+    set.xsph = xsph;
+    set.rho0 = rho0;
+    set.damping = sc.real("damping", Bounds::non_negative());
+    if (sc.has("fixed")) set.fixed = sc.boolean("fixed");
+    if (sc.has("seepage")) {
+      const auto pc = sc.table("seepage");
+      set.seepage = Seepage::make(pc.real("porosity", Bounds::open(0.0, 1.0)), pc.real("permeability", Bounds::positive()));
+    }
     if (sc.has("artificial_stress")) {
       const auto ac = sc.table("artificial_stress");
       const Real W_dp = std::visit([&](const auto& k) { return k.W(dx); }, scene.sim->kernel());
@@ -154,8 +155,10 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     wp.c0 = fc.real("c0", Bounds::positive());
     wp.eos = fc.choice("eos", {"tait", "linear"}) == "tait" ? EquationOfState::tait : EquationOfState::linear;
     wp.nu = fc.real("nu", Bounds::non_negative());
-    FluidSet<Dim> set{ParticleSet<Dim>(fc.string("name")), Water(wp), fc.real("alpha", Bounds::non_negative()),
-                      fc.real("beta", Bounds::non_negative()), fc.real("xsph", Bounds::closed(0.0, 1.0))};
+    FluidSet<Dim> set{ParticleSet<Dim>(fc.string("name")), Water(wp)};
+    set.alpha = fc.real("alpha", Bounds::non_negative());
+    set.beta = fc.real("beta", Bounds::non_negative());
+    set.xsph = fc.real("xsph", Bounds::closed(0.0, 1.0));
     if (rho_wall == 0.0) rho_wall = wp.rho0;
     const bool hydro = fc.has("hydrostatic_level");
     const Real level = hydro ? fc.real("hydrostatic_level") : 0.0;
@@ -182,6 +185,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
                                                                                   : WallCondition::free_slip;
     set.velocity = vec<Dim>(bc, "velocity");
     set.record_force = bc.boolean("record_force");
+    if (bc.has("permeable")) set.permeable = bc.boolean("permeable");
     const auto walls = bc.tables("wall");
     if (walls.empty()) bc.fail("wall", "at least one [[boundary.wall]] is required");
     for (const auto& wc : walls) {
@@ -202,6 +206,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     }
     scene.sim->add_boundary(std::move(set));
   }
+  scene.sim->saturate_pores();  // water inside a soil with [soil.seepage] becomes pore water (mass n rho dx^d)
   return scene;
 }
 

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace sph {
@@ -82,6 +83,15 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
                         fac.cfl, h_, c, vmax, f.particles.name()));
   }
   const Real g = gravity_.norm();
+  if (!fluids_.empty())
+    for (const auto& f : soils_) {
+      if (!f.seepage.enabled()) continue;
+      const Real n = f.seepage.porosity, rho_w = fluids_.front().water.rho0();
+      const Real rate = f.seepage.drag_rate(n, g) * (1.0 + n * rho_w / f.rho0);
+      tighten(lim, 2.0 / rate, "drag",
+              fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})", n,
+                          f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
+    }
   if (g > 0.0)
     tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
             fmt::format("{} * sqrt(h / |g|) with h = {} m, |g| = {} m/s^2", fac.body_force, h_, g));
@@ -99,17 +109,55 @@ void Simulation<Dim>::initialise() {
   };
   for (const auto& f : fluids_) inside(f.particles);
   for (const auto& f : soils_) inside(f.particles);
+  coupled_ = false;
+  for (const auto& f : soils_) coupled_ = coupled_ || (f.seepage.enabled() && !fluids_.empty());
+  if (coupled_ && !(gravity_.norm() > 0.0))
+    throw std::invalid_argument(
+        "a soil with seepage needs gravity: the permeability k is defined through the unit weight of water rho_w g");
   const auto lim = stable_dt();
   if (time_control_.adaptive)
     dt_ = std::min(time_control_.dt, lim.dt);
   else if (dt_ > lim.dt)
     throw std::invalid_argument(
         fmt::format("time step dt = {} s exceeds the {} limit {:.6g} s = {}", dt_, lim.name, lim.dt, lim.detail));
-  for (auto& f : fluids_)
-    for_each_particle(f.particles.size(),
-                      [&](Index i) { f.particles.pressure[i] = f.water.pressure(f.particles.rho[i]); });
+  if (coupled_) {
+    build_neighbors();
+    boundary_from_soil();
+    porosity_from_soil();
+  }
+  fluid_pressure();
   validate_state();
   initialised_ = true;
+}
+
+template <int Dim>
+void Simulation<Dim>::saturate_pores() {
+  coupled_ = false;
+  for (const auto& f : soils_) coupled_ = coupled_ || (f.seepage.enabled() && !fluids_.empty());
+  if (!coupled_) return;
+  build_neighbors();
+  boundary_from_soil();
+  porosity_from_soil();
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    for (Index i = 0; i < p.size(); ++i) {
+      p.mass[i] *= f.porosity[static_cast<std::size_t>(i)];
+      p.rho[i] *= f.porosity[static_cast<std::size_t>(i)];
+    }
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::fluid_pressure() {
+  for (auto& f : fluids_) {
+    auto& p = f.particles;
+    if (coupled_ && f.porosity.size() == static_cast<std::size_t>(p.size()))
+      for_each_particle(p.size(), [&](Index i) {
+        p.pressure[i] = f.water.pressure(p.rho[i] / f.porosity[static_cast<std::size_t>(i)]);
+      });
+    else
+      for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
+  }
 }
 
 template <int Dim>
@@ -133,9 +181,21 @@ void Simulation<Dim>::build_neighbors() {
   ff_ = lists(fluids_, fluid_cells);
   fb_ = lists(fluids_, boundary_cells);
   bf_ = lists(boundaries_, fluid_cells);
+  for (std::size_t b = 0; b < boundaries_.size(); ++b) {  // water does not see a permeable boundary
+    if (!boundaries_[b].permeable) continue;
+    const auto empty = [](Index n) { return NeighborList(std::vector<Index>(static_cast<std::size_t>(n) + 1, 0), {}); };
+    for (std::size_t a = 0; a < fluids_.size(); ++a) {
+      fb_[a][b] = empty(fluids_[a].particles.size());
+      bf_[b][a] = empty(boundaries_[b].particles.size());
+    }
+  }
   ss_ = lists(soils_, soil_cells);
   sb_ = lists(soils_, boundary_cells);
   bs_ = lists(boundaries_, soil_cells);
+  if (coupled_) {
+    fs_ = lists(fluids_, soil_cells);
+    sf_ = lists(soils_, fluid_cells);
+  }
 }
 
 namespace {
@@ -144,15 +204,16 @@ namespace {
 /// pressure (paper Eq. 11 with sigma = -p I), Monaghan 1992 artificial viscosity with `v_av` (v_i - v_j, or
 /// v_i - v_wall: the viscosity then only resists interpenetration) and Morris 1997 laminar viscosity with
 /// `v_visc` (v_i - v_j, or v_i minus the extrapolated no-slip/free-slip velocity). mu_sum = mu_i + mu_j.
+/// `ni` is the porosity at i: pore water feels -n grad p per unit mixture volume (physics/seepage.hpp).
 template <int Dim, class K>
 inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, Real pi, Real pj,
                             const Vec<Dim>& v_av, const Vec<Dim>& v_visc, Real mu_sum, Real c_mean,
-                            const ArtificialViscosity_Monaghan1992& av, Real h2) {
+                            const ArtificialViscosity_Monaghan1992& av, Real h2, Real ni = 1.0) {
   const Real r2 = xij.squaredNorm();
   const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
   const Real inv_rr = 1.0 / (rhoi * rhoj);
   const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
-  Vec<Dim> dv = -mj * ((pi + pj) * inv_rr + Pi) * gradW;
+  Vec<Dim> dv = -mj * (ni * (pi + pj) * inv_rr + Pi) * gradW;
   if (mu_sum > 0.0) dv += (mj * mu_sum * inv_rr * xij.dot(gradW) / (r2 + 0.01 * h2)) * v_visc;
   return dv;
 }
@@ -201,13 +262,14 @@ void Simulation<Dim>::boundary_from_fluid() {
             Vec<Dim> srx = Vec<Dim>::Zero(), sv = Vec<Dim>::Zero();
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& f = fluids_[s].particles;
+              const Real* n = coupled_ ? fluids_[s].porosity.data() : nullptr;  // pore water: true density rho / n
               const auto& nl = bf_[b][s];
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
                 const Real Wij = W.W(xij.norm());
                 sw += Wij;
                 sp += f.pressure[j] * Wij;
-                srx += f.rho[j] * Wij * xij;
+                srx += (n ? f.rho[j] / n[j] : f.rho[j]) * Wij * xij;
                 sv += f.v[j] * Wij;
               });
             }
@@ -253,10 +315,12 @@ void Simulation<Dim>::fluid_forces() {
           auto& p = F.particles;
           const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
           const Real mu_i = F.water.nu() * F.water.rho0();
+          const Real g = gravity_.norm();
           for_each_particle(p.size(), [&](Index i) {
             Vec<Dim> acc = gravity_;
             const Vec<Dim>& xi = p.x[i];
             const Vec<Dim>& vi = p.v[i];
+            const Real ni = coupled_ ? F.porosity[static_cast<std::size_t>(i)] : 1.0;
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& S = fluids_[s];
               const auto& q = S.particles;
@@ -266,7 +330,7 @@ void Simulation<Dim>::fluid_forces() {
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> vij = vi - q.v[j];
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
-                                        p.pressure[i], q.pressure[j], vij, vij, mu_sum, c_mean, av, h2);
+                                        p.pressure[i], q.pressure[j], vij, vij, mu_sum, c_mean, av, h2, ni);
               });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
@@ -276,8 +340,24 @@ void Simulation<Dim>::fluid_forces() {
               for_each_neighbor(nl, i, [&](Index j) {
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                         p.pressure[i], w.pressure[j], normal_part<Dim>(vi - B.velocity, w.normal[j]),
-                                        vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2);
+                                        vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2, ni);
               });
+            }
+            if (coupled_) {  // Darcy drag, w_as = E_a V_s W_as (physics/seepage.hpp)
+              const auto iu = static_cast<std::size_t>(i);
+              Vec<Dim> drag = Vec<Dim>::Zero();
+              for (std::size_t s = 0; s < soils_.size(); ++s) {
+                const auto& S = soils_[s];
+                if (!S.seepage.enabled()) continue;
+                const auto& q = S.particles;
+                const Real c = F.drag_scale[iu] * S.seepage.drag_rate(ni, g);
+                for_each_neighbor(fs_[a][s], i, [&](Index j) {
+                  const Real w_as = q.mass[j] / q.rho[j] * W.W(domain_.displacement(xi, q.x[j]).norm());
+                  drag -= (c * w_as) * (vi - q.v[j]);
+                });
+              }
+              F.drag[iu] = drag;
+              acc += drag;
             }
             p.dvdt[i] = acc;
           });
@@ -316,10 +396,13 @@ void Simulation<Dim>::fluid_continuity() {
               const auto& nl = fb_[a][b];
               const Index* row = nl.row(i);
               const Vec<Dim> vib = vi - B.velocity;
+              // Beside a coupled soil the wall stands for pore water: apparent mass (1 - phi_w) m_w.
+              const Real* phi = coupled_ ? B.solid_fraction.data() : nullptr;
               for (Index k = 0; k < nl.num_neighbors(i); ++k) {
                 const Index j = row[k];
                 const Vec<Dim> xij = domain_.displacement(xi, w.x[j]);
-                drho += w.mass[j] * W.dWdr_over_r(xij.norm()) * vib.dot(xij);
+                const Real mj = phi ? (1.0 - phi[j]) * w.mass[j] : w.mass[j];
+                drho += mj * W.dWdr_over_r(xij.norm()) * vib.dot(xij);
               }
             }
             p.drhodt[i] = drho;
@@ -350,11 +433,12 @@ void Simulation<Dim>::boundary_forces() {
               const Real mu_i = F.water.nu() * F.water.rho0();
               const auto& nl = bf_[b][s];
               for_each_neighbor(nl, j, [&](Index i) {
+                const Real ni = coupled_ ? F.porosity[static_cast<std::size_t>(i)] : 1.0;
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                                  p.pressure[i], w.pressure[j],
                                                  normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), p.v[i] - w.vbc[j],
-                                                 2.0 * mu_i, F.water.c0(), av, h2);
+                                                 2.0 * mu_i, F.water.c0(), av, h2, ni);
               });
             }
             for (std::size_t s = 0; s < soils_.size(); ++s) {
@@ -386,12 +470,21 @@ void Simulation<Dim>::boundary_from_soil() {
         for (std::size_t b = 0; b < boundaries_.size(); ++b) {
           auto& wall = boundaries_[b];
           auto& w = wall.particles;
+          const auto n_w = static_cast<std::size_t>(w.size());
+          wall.soil_vbc.resize(n_w);
+          if (coupled_) {
+            wall.solid_fraction.assign(n_w, 0.0);
+            wall.soil_presence.assign(n_w, 0.0);
+          }
           for_each_particle(w.size(), [&](Index i) {
-            Real sw = 0.0, srg = 0.0;
+            const auto iu = static_cast<std::size_t>(i);
+            Real sw = 0.0, srg = 0.0, solid = 0.0, presence = 0.0;
             Tensor3 ss = Tensor3::Zero();
             Vec<Dim> sv = Vec<Dim>::Zero();
             for (std::size_t s = 0; s < soils_.size(); ++s) {
-              const auto& f = soils_[s].particles;
+              const auto& S = soils_[s];
+              const auto& f = S.particles;
+              const bool porous = coupled_ && S.seepage.enabled();
               const auto& nl = bs_[b][s];
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
@@ -400,16 +493,107 @@ void Simulation<Dim>::boundary_from_soil() {
                 ss += Wij * f.stress[j];
                 srg += f.rho[j] * Wij * gravity_.dot(xij);
                 sv += f.v[j] * Wij;
+                if (porous) {
+                  const Real VW = f.mass[j] / f.rho[j] * Wij;
+                  presence += VW;
+                  solid += (1.0 - S.seepage.porosity_at(f.rho[j], S.rho0)) * VW;
+                }
               });
             }
             if (sw > 0.0) {
               // Adami et al. (2012) Eq. 27 for the isotropic part, applied to the stress (compression negative).
               w.stress[i] = (ss - srg * Tensor3::Identity()) / sw;
-              w.vbc[i] = wall_velocity<Dim>(wall, sv / sw, w.normal[i]);
+              wall.soil_vbc[iu] = wall_velocity<Dim>(wall, sv / sw, w.normal[i]);
             } else {
               w.stress[i].setZero();
-              if (fluids_.empty()) w.vbc[i] = wall.velocity;
+              wall.soil_vbc[iu] = wall.velocity;
             }
+            if (coupled_ && presence > 0.0) {
+              // The mixture volume beside the wall, measured by the water that fills it (physics/seepage.hpp).
+              Real omega = 0.0;
+              for (std::size_t s = 0; s < fluids_.size(); ++s) {
+                const auto& f = fluids_[s].particles;
+                for_each_neighbor(bf_[b][s], i, [&](Index j) {
+                  omega += f.mass[j] / f.rho[j] * W.W(domain_.displacement(w.x[i], f.x[j]).norm());
+                });
+              }
+              if (omega > 0.0) {
+                wall.solid_fraction[iu] = std::min(1.0, solid / omega);
+                wall.soil_presence[iu] = std::min(1.0, presence / omega);
+              }
+            }
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::porosity_from_soil() {
+  constexpr Real n_min = 0.05;  // floor against a water particle caught among soil particles without pore space
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < fluids_.size(); ++a) {
+          auto& F = fluids_[a];
+          auto& p = F.particles;
+          const auto n_p = static_cast<std::size_t>(p.size());
+          F.porosity.resize(n_p);
+          F.drag_scale.resize(n_p);
+          F.drag.assign(n_p, Vec<Dim>::Zero());
+          for_each_particle(p.size(), [&](Index i) {
+            Real solid = 0.0, presence = 0.0, wall_presence = 0.0;
+            for (std::size_t s = 0; s < soils_.size(); ++s) {
+              const auto& S = soils_[s];
+              if (!S.seepage.enabled()) continue;
+              const auto& q = S.particles;
+              for_each_neighbor(fs_[a][s], i, [&](Index j) {
+                const Real VW = q.mass[j] / q.rho[j] * W.W(domain_.displacement(p.x[i], q.x[j]).norm());
+                presence += VW;
+                solid += (1.0 - S.seepage.porosity_at(q.rho[j], S.rho0)) * VW;
+              });
+            }
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+              const auto& B = boundaries_[b];
+              const auto& w = B.particles;
+              for_each_neighbor(fb_[a][b], i, [&](Index j) {
+                const auto ju = static_cast<std::size_t>(j);
+                if (B.soil_presence[ju] == 0.0) return;
+                const Real VW = w.mass[j] / w.rho[j] * W.W(domain_.displacement(p.x[i], w.x[j]).norm());
+                solid += B.solid_fraction[ju] * VW;
+                wall_presence += B.soil_presence[ju] * VW;
+              });
+            }
+            const auto iu = static_cast<std::size_t>(i);
+            F.porosity[iu] = std::clamp(1.0 - solid, n_min, 1.0);
+            F.drag_scale[iu] = presence > 0.0 ? (presence + wall_presence) / presence : 0.0;
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
+void Simulation<Dim>::soil_pore_pressure() {
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < soils_.size(); ++a) {
+          auto& S = soils_[a];
+          if (!S.seepage.enabled()) continue;
+          auto& p = S.particles;
+          S.pore_pressure.assign(static_cast<std::size_t>(p.size()), 0.0);
+          S.drag.assign(static_cast<std::size_t>(p.size()), Vec<Dim>::Zero());
+          for_each_particle(p.size(), [&](Index i) {
+            Real sw = 0.0, sp = 0.0;
+            auto add = [&](const ParticleSet<Dim>& q, const NeighborList& nl) {
+              for_each_neighbor(nl, i, [&](Index j) {
+                const Real VW = q.mass[j] / q.rho[j] * W.W(domain_.displacement(p.x[i], q.x[j]).norm());
+                sw += VW;
+                sp += VW * q.pressure[j];
+              });
+            };
+            for (std::size_t s = 0; s < fluids_.size(); ++s) add(fluids_[s].particles, sf_[a][s]);
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) add(boundaries_[b].particles, sb_[a][b]);
+            S.pore_pressure[static_cast<std::size_t>(i)] = sw > 0.0 ? sp / sw : 0.0;
           });
         }
       },
@@ -466,11 +650,47 @@ void Simulation<Dim>::soil_forces() {
                                        soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), ci, av);
               });
             }
+            if (coupled_ && F.seepage.enabled()) acc += pore_water_force(a, i, W);
             p.dvdt[i] = acc - F.damping * p.v[i];
           });
         }
       },
       kernel_);
+}
+
+template <int Dim>
+template <class K>
+Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
+  auto& S = soils_[a];
+  const auto& p = S.particles;
+  const auto iu = static_cast<std::size_t>(i);
+  const Real ps = S.pore_pressure[iu], g = gravity_.norm();
+  // -(1 - n_s)/rho_s grad p, grad p = sum_b V_b (p_b - p_s) grad W_sb over the water and the walls.
+  Vec<Dim> grad_p = Vec<Dim>::Zero(), drag = Vec<Dim>::Zero();
+  for (std::size_t s = 0; s < fluids_.size(); ++s) {
+    const auto& F = fluids_[s];
+    const auto& q = F.particles;
+    for_each_neighbor(sf_[a][s], i, [&](Index j) {
+      const auto ju = static_cast<std::size_t>(j);
+      const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
+      const Real r = xij.norm();
+      grad_p += (q.mass[j] / q.rho[j] * (q.pressure[j] - ps) * W.dWdr_over_r(r)) * xij;
+      // The reaction of the water's drag on this pair: m_a w_as (n_a g / k)(v_a - v_s) / m_s, w_as = E_a V_s W.
+      const Real c = F.drag_scale[ju] * S.seepage.drag_rate(F.porosity[ju], g);
+      const Real w_as = p.mass[i] / p.rho[i] * W.W(r);
+      drag += (q.mass[j] * c * w_as / p.mass[i]) * (q.v[j] - p.v[i]);
+    });
+  }
+  for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+    const auto& w = boundaries_[b].particles;
+    for_each_neighbor(sb_[a][b], i, [&](Index j) {
+      const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
+      grad_p += (w.mass[j] / w.rho[j] * (w.pressure[j] - ps) * W.dWdr_over_r(xij.norm())) * xij;
+    });
+  }
+  S.drag[iu] = drag;
+  const Real n = S.seepage.porosity_at(p.rho[i], S.rho0);
+  return drag - ((1.0 - n) / p.rho[i]) * grad_p;
 }
 
 template <int Dim>
@@ -480,6 +700,7 @@ void Simulation<Dim>::soil_rates() {
       [&](const auto& W) {
         for (std::size_t a = 0; a < soils_.size(); ++a) {
           auto& F = soils_[a];
+          if (F.fixed) continue;
           auto& p = F.particles;
           const bool xsph = F.xsph > 0.0;
           for_each_particle(p.size(), [&](Index i) {
@@ -510,7 +731,7 @@ void Simulation<Dim>::soil_rates() {
                 const Real Vw = w.mass[j] / w.rho[j];
                 drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
                 // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
-                L -= Vw * (vi - w.vbc[j]) * gradW.transpose();
+                L -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
               });
             }
             p.drhodt[i] = drho;
@@ -590,17 +811,18 @@ void Simulation<Dim>::step() {
   }
   const Real dt = dt_;
   build_neighbors();
-  for (auto& f : fluids_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
-  }
-  boundary_from_fluid();
   boundary_from_soil();
+  if (coupled_) porosity_from_soil();
+  fluid_pressure();
+  boundary_from_fluid();
+  if (coupled_) soil_pore_pressure();
   fluid_forces();
   soil_forces();
   boundary_forces();
   auto kick = [&](auto& sets) {
     for (auto& f : sets) {
+      if constexpr (requires { f.fixed; })
+        if (f.fixed) continue;
       auto& p = f.particles;
       for_each_particle(p.size(), [&](Index i) { p.v[i] += dt * p.dvdt[i]; });
     }
@@ -611,6 +833,8 @@ void Simulation<Dim>::step() {
   soil_rates();  // density and stress from v_{n+1/2}, then the soil moves with the fluids below
   auto drift = [&](auto& sets) {
     for (auto& f : sets) {
+      if constexpr (requires { f.fixed; })
+        if (f.fixed) continue;
       auto& p = f.particles;
       for_each_particle(p.size(), [&](Index i) {
         p.rho[i] += dt * p.drhodt[i];
@@ -627,10 +851,7 @@ void Simulation<Dim>::step() {
   }
   time_ += dt;
   ++step_;
-  for (auto& f : fluids_) {
-    auto& p = f.particles;
-    for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
-  }
+  fluid_pressure();  // for output (with the porosity of x_n; the next step recomputes it at x_{n+1})
   validate_state();
 }
 

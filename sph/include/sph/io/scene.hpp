@@ -13,11 +13,15 @@
 ///              hydrostatic_level (optional: initial density in hydrostatic balance below this level)
 ///     [[fluid.block]] box = [x0, y0, x1, y1]
 ///   [[soil]]   name, rho0, alpha, beta, xsph, damping (1/s, 0 for dynamics),
-///              initial_stress = [sxx, syy, szz] (Pa, tension positive)
+///              initial_stress = [sxx, syy, szz] (Pa, tension positive), fixed = false (optional: skeleton held)
 ///     [soil.material] model = "drucker_prager"|"linear_elastic", E, nu, phi, c, psi, fit (see material_point.hpp)
 ///     [soil.artificial_stress] epsilon = 0.3, n = 4 (optional; Gray et al. 2001, physics/artificial_stress.hpp)
+///     [soil.seepage] porosity = 0.4, permeability = 0.01 (m/s) (optional: couples the soil to every fluid set,
+///                    physics/seepage.hpp; rho0 is then the partial density (1 - n) rho_grain = rho_sat - n rho_w,
+///                    and fluid blocks placed inside the soil become pore water of mass n rho dx^d)
 ///     [[soil.block]] box = [x0, y0, x1, y1]
-///   [[boundary]] name, condition = "no_slip"|"free_slip", velocity = [vx, vy], record_force = false
+///   [[boundary]] name, condition = "no_slip"|"free_slip", velocity = [vx, vy], record_force = false,
+///                permeable = false (optional: water passes through; the boundary holds only the soil)
 ///     [[boundary.wall]] box = [x0, y0, x1, y1], pad = [l0, b0, r0, t0] (layers of dx added on each side),
 ///                       normal = [nx, ny] (into the fluid)
 /// The particle spacing `dx` is an argument: cases read it from their tier table (`[tiers.quick]`,

@@ -20,6 +20,9 @@
 ///  4. kick: v_{n+1/2} = v_{n-1/2} + dt a_n;
 ///  5. continuity (paper Eq. 10) and XSPH (Monaghan 1989, J. Comput. Phys. 82:1) with v_{n+1/2} at x_n:
 ///     rho_{n+1} = rho_n + dt drho/dt,  x_{n+1} = x_n + dt (v_{n+1/2} + dv_xsph).
+/// Coupled soil and water (physics/seepage.hpp): before step 2 the walls mirror the soil's solid fraction and
+/// the water takes its porosity n_a from the soil, its pressure from EOS(rho_a / n_a); step 3 adds the Darcy drag
+/// (pair by pair, equal and opposite) and the pore-pressure force on the soil.
 /// Density (and later stress) is updated with the new velocity, so for the acoustic and elastic modes the
 /// scheme is the symplectic (Stormer-Verlet) leapfrog, stable for omega dt < 2. A scheme that evaluates the
 /// continuity rate with the old velocity amplifies those modes every step. The state (x, rho, v) alone
@@ -34,6 +37,7 @@
 #include <sph/neighbors/neighbor_list.hpp>
 #include <sph/physics/artificial_stress.hpp>
 #include <sph/physics/artificial_viscosity.hpp>
+#include <sph/physics/seepage.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -57,6 +61,10 @@ struct FluidSet {
   Real alpha = 0.0;  ///< artificial viscosity alpha (Monaghan 1992)
   Real beta = 0.0;   ///< artificial viscosity beta
   Real xsph = 0.0;   ///< XSPH epsilon in [0, 1]
+  // Scratch of the current step (not state; refilled every step):
+  std::vector<Real> porosity{};      ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
+  std::vector<Real> drag_scale{};    ///< E_a, the wall completion of the drag weights
+  std::vector<Vec<Dim>> drag{};    ///< acceleration from the soil's drag [m/s^2]
 };
 
 /// A solid (soil) set: stress from a constitutive model (Drucker-Prager or linear elastic), updated from
@@ -71,14 +79,22 @@ struct SoilSet {
   Real alpha = 0.0;
   Real beta = 0.0;
   Real xsph = 0.0;
-  std::vector<DpState> state;  ///< one per particle (plastic strain measures; unused by linear elastic)
+  std::vector<DpState> state{};  ///< one per particle (plastic strain measures; unused by linear elastic)
   Real rho0 = 0.0;
   /// Velocity damping dv/dt -= damping v [1/s], for quasi-static settling (dynamic relaxation, e.g. the
   /// geostatic stress state before a load is applied). Zero for dynamic runs.
   Real damping = 0.0;
+  /// A skeleton held in place (velocity zero, stress and density frozen): the steady-seepage checks with a
+  /// rigid skeleton. The forces on it are still evaluated (and the drag it takes is in `drag`).
+  bool fixed = false;
   /// Gray et al. (2001) artificial stress against the tensile instability (off unless epsilon > 0).
-  ArtificialStress artificial_stress;
-  std::vector<Mat<Dim>> artificial_stress_term;  ///< R_i of the current step (scratch, not state)
+  ArtificialStress artificial_stress{};
+  std::vector<Mat<Dim>> artificial_stress_term{};  ///< R_i of the current step (scratch, not state)
+  /// Coupling to the water sets (physics/seepage.hpp): off unless permeability > 0. With it rho0 and the particle
+  /// densities are the soil's partial density (1 - n) rho_grain and the stress is the effective stress.
+  Seepage seepage{};
+  std::vector<Real> pore_pressure{};  ///< p_w interpolated from the water at each particle (scratch) [Pa]
+  std::vector<Vec<Dim>> drag{};     ///< acceleration from the water's drag (scratch) [m/s^2]
 
   /// P-wave speed sqrt((K + 4G/3)/rho0): the CFL and artificial-viscosity sound speed.
   Real sound_speed() const {
@@ -93,7 +109,13 @@ struct BoundarySet {
   WallCondition condition = WallCondition::no_slip;
   Vec<Dim> velocity = Vec<Dim>::Zero();  ///< prescribed rigid velocity (zero for a fixed wall)
   bool record_force = false;
+  /// Water passes through (a screen that holds only the soil, e.g. the porous plate under a permeameter sample).
+  bool permeable = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
+  // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
+  std::vector<Vec<Dim>> soil_vbc;  ///< velocity shown to the soil (no-slip or free-slip extrapolation)
+  std::vector<Real> solid_fraction;  ///< phi_w of a coupled soil (physics/seepage.hpp)
+  std::vector<Real> soil_presence;   ///< pi_w
 };
 
 struct TimeControl {
@@ -114,6 +136,12 @@ class Simulation {
   /// Validate the set-up and check the time step against the limits; throws std::invalid_argument with
   /// the limit if a fixed dt is too large.
   void initialise();
+  /// Scale the mass and density of every water particle by the porosity n_a at its position (physics/
+  /// seepage.hpp), so that water placed on the lattice inside a coupled soil is pore water of apparent density
+  /// n rho_w. Call once while setting up, after all sets are added and before `initialise()`.
+  void saturate_pores();
+  /// True when a fluid set and a soil set with seepage are coupled.
+  bool coupled() const { return coupled_; }
   /// Advance one step. Throws SimulationError if the new state is invalid; `restore_last_good()` then
   /// puts back the state before that step, so that the caller can checkpoint it.
   void step();
@@ -154,6 +182,11 @@ class Simulation {
   void boundary_forces();
   void fluid_continuity();
   void boundary_from_soil();
+  void porosity_from_soil();
+  void fluid_pressure();
+  void soil_pore_pressure();
+  template <class K>
+  Vec<Dim> pore_water_force(std::size_t a, Index i, const K& W);
   void soil_forces();
   void soil_rates();
   void validate_state() const;
@@ -168,6 +201,7 @@ class Simulation {
   Real dt_ = 0.0;
   std::int64_t step_ = 0;
   bool initialised_ = false;
+  bool coupled_ = false;
 
   std::vector<FluidSet<Dim>> fluids_;
   std::vector<BoundarySet<Dim>> boundaries_;
@@ -184,6 +218,8 @@ class Simulation {
   std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
   // soil s <- soil, soil <- boundary, boundary <- soil.
   std::vector<std::vector<NeighborList>> ss_, sb_, bs_;
+  // fluid <- soil and soil <- fluid (built only when coupled).
+  std::vector<std::vector<NeighborList>> fs_, sf_;
 };
 
 }  // namespace sph

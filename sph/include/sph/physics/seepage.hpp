@@ -1,0 +1,67 @@
+#pragma once
+/// Soil-water coupling: the two-phase (mixture) model of a saturated porous soil with a Darcy drag.
+///
+/// References: Bui H.H., Sako K. & Fukagawa R. (2007), J. Terramechanics 44:339-346; Bui H.H. & Fukagawa R.
+/// (2013), Int. J. Numer. Anal. Meth. Geomech. 37:31-50; Islam et al. (2020) Eqs. 37-39 with the corrections of
+/// REFERENCE.md. Water and soil are separate particle sets that overlap where the soil is saturated.
+///
+/// Continuum model (per unit volume of mixture; n porosity, rho_w the true density of water, rho_s the soil's
+/// partial density (1 - n) rho_grain, sigma' the effective stress, R the interaction drag):
+///   water:  n rho_w Dv_w/Dt = -n grad p + n rho_w g - R
+///   soil:   rho_s   Dv_s/Dt = div sigma' - (1 - n) grad p + rho_s g + R
+///   R = (n^2 gamma_w / k) (v_w - v_s)                (paper Eq. 37 is R / n: the drag per unit pore water)
+/// Adding the two gives the mixture equation div(sigma' - p I) + rho_sat g = 0 at rest (Terzaghi), and at steady
+/// state the water equation is Darcy's law n (v_w - v_s) = -(k / gamma_w)(grad p - rho_w g): the Darcy flux is
+/// q = n (v_w - v_s) with v_w the pore (seepage) velocity.
+///
+/// SPH form. A water particle a carries the apparent density rho_a (mass per mixture volume, n rho_w inside the
+/// soil) and its mixture volume V_a = m_a / rho_a; its porosity n_a = 1 - phi_a is interpolated from the soil,
+///   phi_a = sum_s (1 - n_s) V_s W_as + sum_w phi_w V_w W_aw,
+/// where wall particles mirror the soil next to them (phi_w, pi_w below), so the kernel is complete at walls.
+///   pressure       p_a = EOS(rho_a / n_a)                        (the true density rho_a / n_a)
+///   pressure force -n_a / rho_a sum_b m_b (p_a + p_b)/rho_b grad W_ab   (= -grad p / rho_w inside the soil)
+///   drag on a      -sum_s w_as (n_a g / k_s)(v_a - v_s),  w_as = E_a V_s W_as
+///   drag on s      +(m_a / m_s) w_as (n_a g / k_s)(v_a - v_s) for every pair: Newton's third law holds pair by
+///                  pair, so the two sums cancel to round-off.
+/// E_a = (sum_s V_s W_as + sum_w pi_w V_w W_aw) / sum_s V_s W_as completes the drag weights at walls; with it
+/// sum_s w_as = 1 inside the soil (also next to a wall) and falls smoothly to 0 across the soil surface, so a
+/// steady flow reproduces Darcy's law exactly: n_a (v_a - v_s) = k i.
+/// At soil particles the pore pressure p_s is the Shepard interpolation of the water pressure and the
+/// pore-pressure force per unit soil mass is -(1 - n_s)/rho_s sum_{a, walls} V_b (p_b - p_s) grad W_sb
+/// (summed over the water, which surrounds every saturated soil particle, so the sum is complete there).
+/// The soil's porosity follows its volumetric strain: n_s = 1 - (1 - n_0) rho_s / rho_s0.
+/// Walls: phi_w = sum_s (1 - n_s) V_s W_ws / sum_a V_a W_wa and pi_w = sum_s V_s W_ws / sum_a V_a W_wa (both
+/// <= 1): the solid fraction and soil presence of the mixture beside the wall, measured against the water,
+/// which fills the whole pore and free space.
+///
+/// Stability: the drag relaxes v_w - v_s at the rate lambda = (n g / k)(1 + n rho_w / rho_s) (water and soil
+/// sides together); the explicit update needs dt < 2 / lambda (<= 2k / (n g), the limit of the issue).
+#include <sph/core/types.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace sph {
+
+struct Seepage {
+  Real porosity = 0.0;      ///< n_0 at the reference density rho0 of the soil, in (0, 1)
+  Real permeability = 0.0;  ///< Darcy coefficient of permeability k [m/s]; 0 = the soil is not coupled
+
+  bool enabled() const { return permeability > 0.0; }
+
+  /// Porosity at soil density rho: the grains keep their volume, n = 1 - (1 - n0) rho / rho0.
+  Real porosity_at(Real rho, Real rho0) const { return 1.0 - (1.0 - porosity) * rho / rho0; }
+
+  /// Drag relaxation rate per unit water mass n g / k [1/s].
+  Real drag_rate(Real n, Real g) const { return n * g / permeability; }
+
+  static Seepage make(Real porosity, Real permeability) {
+    if (!(porosity > 0.0 && porosity < 1.0))
+      throw std::invalid_argument("porosity must lie in (0, 1), got " + std::to_string(porosity));
+    if (!(permeability > 0.0))
+      throw std::invalid_argument("permeability must be > 0 m/s, got " + std::to_string(permeability));
+    return {porosity, permeability};
+  }
+};
+
+}  // namespace sph
