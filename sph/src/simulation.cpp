@@ -343,7 +343,7 @@ void Simulation<Dim>::fluid_forces() {
                                         vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2, ni);
               });
             }
-            if (coupled_) {  // Darcy drag, w_as = E_a V_s W_as (physics/seepage.hpp)
+            if (coupled_) {  // Darcy drag, w_as = (theta_a / S_a) V_s W_as (physics/seepage.hpp)
               const auto iu = static_cast<std::size_t>(i);
               Vec<Dim> drag = Vec<Dim>::Zero();
               for (std::size_t s = 0; s < soils_.size(); ++s) {
@@ -386,6 +386,8 @@ void Simulation<Dim>::fluid_continuity() {
                 const Vec<Dim> xij = domain_.displacement(xi, q.x[j]);
                 const Real r = xij.norm();
                 const Vec<Dim> vij = vi - q.v[j];
+                // Also for pore water (apparent density): the volume-weighted form rho_i sum_j V_j v_ij . grad W was
+                // tried in the falling-head case and let the free water of its chamber go unstable.
                 drho += q.mass[j] * W.dWdr_over_r(r) * vij.dot(xij);
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
               });
@@ -396,13 +398,13 @@ void Simulation<Dim>::fluid_continuity() {
               const auto& nl = fb_[a][b];
               const Index* row = nl.row(i);
               const Vec<Dim> vib = vi - B.velocity;
-              // Beside a coupled soil the wall stands for pore water: apparent mass (1 - phi_w) m_w.
-              const Real* phi = coupled_ ? B.solid_fraction.data() : nullptr;
+              // Also beside a coupled soil the wall keeps its own mass m_w here. The mirror of pore water,
+              // (1 - phi_w) m_w, was tried: at dx = 0.01 m in the falling-head case it made the Darcy flux noise
+              // 5 times larger (max |k_sph / k - 1| 1.46 against 0.20 over 0.6 s).
               for (Index k = 0; k < nl.num_neighbors(i); ++k) {
                 const Index j = row[k];
                 const Vec<Dim> xij = domain_.displacement(xi, w.x[j]);
-                const Real mj = phi ? (1.0 - phi[j]) * w.mass[j] : w.mass[j];
-                drho += mj * W.dWdr_over_r(xij.norm()) * vib.dot(xij);
+                drho += w.mass[j] * W.dWdr_over_r(xij.norm()) * vib.dot(xij);
               }
             }
             p.drhodt[i] = drho;
@@ -530,7 +532,6 @@ void Simulation<Dim>::boundary_from_soil() {
 
 template <int Dim>
 void Simulation<Dim>::porosity_from_soil() {
-  constexpr Real n_min = 0.05;  // floor against a water particle caught among soil particles without pore space
   std::visit(
       [&](const auto& W) {
         for (std::size_t a = 0; a < fluids_.size(); ++a) {
@@ -541,17 +542,18 @@ void Simulation<Dim>::porosity_from_soil() {
           F.drag_scale.resize(n_p);
           F.drag.assign(n_p, Vec<Dim>::Zero());
           for_each_particle(p.size(), [&](Index i) {
-            Real solid = 0.0, presence = 0.0, wall_presence = 0.0;
+            Real solid = 0.0, soil = 0.0, presence = 0.0;  // sum (1 - n) V W, sum_s V_s W, and with the walls
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& S = soils_[s];
               if (!S.seepage.enabled()) continue;
               const auto& q = S.particles;
               for_each_neighbor(fs_[a][s], i, [&](Index j) {
                 const Real VW = q.mass[j] / q.rho[j] * W.W(domain_.displacement(p.x[i], q.x[j]).norm());
-                presence += VW;
+                soil += VW;
                 solid += (1.0 - S.seepage.porosity_at(q.rho[j], S.rho0)) * VW;
               });
             }
+            presence = soil;
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
@@ -560,12 +562,13 @@ void Simulation<Dim>::porosity_from_soil() {
                 if (B.soil_presence[ju] == 0.0) return;
                 const Real VW = w.mass[j] / w.rho[j] * W.W(domain_.displacement(p.x[i], w.x[j]).norm());
                 solid += B.solid_fraction[ju] * VW;
-                wall_presence += B.soil_presence[ju] * VW;
+                presence += B.soil_presence[ju] * VW;
               });
             }
             const auto iu = static_cast<std::size_t>(i);
-            F.porosity[iu] = std::clamp(1.0 - solid, n_min, 1.0);
-            F.drag_scale[iu] = presence > 0.0 ? (presence + wall_presence) / presence : 0.0;
+            const Real theta = std::min(1.0, presence / Seepage::full_presence);
+            F.porosity[iu] = presence > 0.0 ? 1.0 - theta * solid / presence : 1.0;
+            F.drag_scale[iu] = soil > 0.0 ? theta / soil : 0.0;
           });
         }
       },
@@ -592,7 +595,8 @@ void Simulation<Dim>::soil_pore_pressure() {
               });
             };
             for (std::size_t s = 0; s < fluids_.size(); ++s) add(fluids_[s].particles, sf_[a][s]);
-            for (std::size_t b = 0; b < boundaries_.size(); ++b) add(boundaries_[b].particles, sb_[a][b]);
+            for (std::size_t b = 0; b < boundaries_.size(); ++b)
+              if (!boundaries_[b].permeable) add(boundaries_[b].particles, sb_[a][b]);
             S.pore_pressure[static_cast<std::size_t>(i)] = sw > 0.0 ? sp / sw : 0.0;
           });
         }
@@ -675,13 +679,14 @@ Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
       const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
       const Real r = xij.norm();
       grad_p += (q.mass[j] / q.rho[j] * (q.pressure[j] - ps) * W.dWdr_over_r(r)) * xij;
-      // The reaction of the water's drag on this pair: m_a w_as (n_a g / k)(v_a - v_s) / m_s, w_as = E_a V_s W.
+      // The reaction of the water's drag on this pair: m_a w_as (n_a g / k)(v_a - v_s) / m_s, w_as = (theta_a / S_a) V_s W.
       const Real c = F.drag_scale[ju] * S.seepage.drag_rate(F.porosity[ju], g);
       const Real w_as = p.mass[i] / p.rho[i] * W.W(r);
       drag += (q.mass[j] * c * w_as / p.mass[i]) * (q.v[j] - p.v[i]);
     });
   }
   for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+    if (boundaries_[b].permeable) continue;  // the water passes through it: no pore pressure of its own
     const auto& w = boundaries_[b].particles;
     for_each_neighbor(sb_[a][b], i, [&](Index j) {
       const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);

@@ -31,6 +31,9 @@ const std::vector<CaseInfo>& registered_cases() {
       {"bearing_capacity_clay",
        "Rigid strip footing pushed into weightless clay (paper 6.1): q_u at s/B = 0.1 against Prandtl (2 + pi) c",
        make_bearing_capacity_clay},
+      {"falling_head",
+       "Falling-head permeability test (paper 5.3): soil-water coupling against Darcy's law for three permeabilities",
+       make_falling_head},
   };
   return cases;
 }

@@ -15,17 +15,22 @@
 /// q = n (v_w - v_s) with v_w the pore (seepage) velocity.
 ///
 /// SPH form. A water particle a carries the apparent density rho_a (mass per mixture volume, n rho_w inside the
-/// soil) and its mixture volume V_a = m_a / rho_a; its porosity n_a = 1 - phi_a is interpolated from the soil,
-///   phi_a = sum_s (1 - n_s) V_s W_as + sum_w phi_w V_w W_aw,
+/// soil) and its mixture volume V_a = m_a / rho_a. Its porosity comes from the soil around it as a presence
+/// theta_a and a Shepard-mean solid fraction,
+///   S_a = sum_s V_s W_as,   P_a = S_a + sum_w pi_w V_w W_aw,   theta_a = min(1, P_a / 0.9),
+///   n_a = 1 - theta_a (sum_s (1 - n_s) V_s W_as + sum_w phi_w V_w W_aw) / P_a,
 /// where wall particles mirror the soil next to them (phi_w, pi_w below), so the kernel is complete at walls.
+/// Inside the soil theta_a = 1 and n_a is exactly the soil's porosity wherever a water particle sits among the
+/// soil particles. (A plain interpolation 1 - sum (1 - n_s) V_s W_as ripples by a few 0.1 % as water moves
+/// through the skeleton's lattice; the equation of state turns that into pressure noise of rho c0^2 dn / n,
+/// kilopascals: measured, it swamped the Darcy flux.) theta_a falls to 0 across the soil's surface over ~2h.
 ///   pressure       p_a = EOS(rho_a / n_a)                        (the true density rho_a / n_a)
 ///   pressure force -n_a / rho_a sum_b m_b (p_a + p_b)/rho_b grad W_ab   (= -grad p / rho_w inside the soil)
-///   drag on a      -sum_s w_as (n_a g / k_s)(v_a - v_s),  w_as = E_a V_s W_as
+///   drag on a      -sum_s w_as (n_a g / k_s)(v_a - v_s),  w_as = theta_a V_s W_as / S_a
 ///   drag on s      +(m_a / m_s) w_as (n_a g / k_s)(v_a - v_s) for every pair: Newton's third law holds pair by
 ///                  pair, so the two sums cancel to round-off.
-/// E_a = (sum_s V_s W_as + sum_w pi_w V_w W_aw) / sum_s V_s W_as completes the drag weights at walls; with it
-/// sum_s w_as = 1 inside the soil (also next to a wall) and falls smoothly to 0 across the soil surface, so a
-/// steady flow reproduces Darcy's law exactly: n_a (v_a - v_s) = k i.
+/// sum_s w_as = theta_a: 1 inside the soil (also next to a wall), so a steady flow reproduces Darcy's law
+/// exactly, n_a (v_a - v_s) = k i.
 /// At soil particles the pore pressure p_s is the Shepard interpolation of the water pressure and the
 /// pore-pressure force per unit soil mass is -(1 - n_s)/rho_s sum_{a, walls} V_b (p_b - p_s) grad W_sb
 /// (summed over the water, which surrounds every saturated soil particle, so the sum is complete there).
@@ -46,6 +51,10 @@ namespace sph {
 struct Seepage {
   Real porosity = 0.0;      ///< n_0 at the reference density rho0 of the soil, in (0, 1)
   Real permeability = 0.0;  ///< Darcy coefficient of permeability k [m/s]; 0 = the soil is not coupled
+
+  /// Soil presence (sum of V W over the soil and its wall mirror) at and above which a water particle counts as
+  /// fully inside the soil: below the lattice sum (1 to within 1 %) with room for a disordered skeleton.
+  static constexpr Real full_presence = 0.9;
 
   bool enabled() const { return permeability > 0.0; }
 

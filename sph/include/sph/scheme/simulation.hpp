@@ -63,7 +63,7 @@ struct FluidSet {
   Real xsph = 0.0;   ///< XSPH epsilon in [0, 1]
   // Scratch of the current step (not state; refilled every step):
   std::vector<Real> porosity{};      ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
-  std::vector<Real> drag_scale{};    ///< E_a, the wall completion of the drag weights
+  std::vector<Real> drag_scale{};    ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
   std::vector<Vec<Dim>> drag{};    ///< acceleration from the soil's drag [m/s^2]
 };
 

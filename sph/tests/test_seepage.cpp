@@ -1,0 +1,164 @@
+// Soil-water coupling (physics/seepage.hpp): the drag obeys Newton's third law to round-off, a steady flow
+// through a fixed skeleton reproduces Darcy's law, pore water takes the soil's porosity (also beside a
+// wall), hydrostatic pore water puts no net force on the soil beyond buoyancy, and bad parameters are refused.
+#include <sph/io/scene.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace {
+
+using sph::Index;
+using sph::Real;
+using sph::Simulation;
+using sph::Vec;
+using testing::HasSubstr;
+
+// A periodic box of soil (porosity 0.4, k = 0.01 m/s) with water in its pores; gravity drives the water
+// through the skeleton. `extra` adds keys to the soil table.
+std::string periodic_scene(const std::string& soil_extra, const std::string& gravity = "[0.0, -9.81]") {
+  return R"(
+dimension = 2
+gravity = )" + gravity +
+         R"(
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [0.0, 0.0]
+hi = [0.1, 0.1]
+periodic = [true, true]
+[time]
+dt = 2e-5
+adaptive = false
+end = 0.1
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+eos = "tait"
+nu = 0.0
+alpha = 0.0
+beta = 0.0
+xsph = 0.0
+[[fluid.block]]
+box = [0.0, 0.0, 0.1, 0.1]
+[[soil]]
+name = "soil"
+rho0 = 1600.0
+alpha = 0.0
+beta = 0.0
+xsph = 0.0
+damping = 0.0
+initial_stress = [0.0, 0.0, 0.0]
+)" + soil_extra + R"(
+[soil.material]
+model = "linear_elastic"
+E = 1.0e6
+nu = 0.3
+[soil.seepage]
+porosity = 0.4
+permeability = 0.01
+[[soil.block]]
+box = [0.0, 0.0, 0.1, 0.1]
+)";
+}
+
+std::unique_ptr<Simulation<2>> make(const std::string& text, Real dx = 0.01) {
+  auto config = sph::io::Config::parse(text, "scene.toml");
+  auto scene = sph::io::build_scene<2>(config, dx);
+  config.check_all_used();
+  scene.sim->initialise();
+  return std::move(scene.sim);
+}
+
+TEST(Seepage, PoreWaterTakesThePorosityAndApparentDensity) {
+  auto sim = make(periodic_scene("fixed = true"));
+  ASSERT_TRUE(sim->coupled());
+  const auto& f = sim->fluids()[0];
+  for (Index i = 0; i < f.particles.size(); ++i) {
+    EXPECT_NEAR(f.porosity[static_cast<std::size_t>(i)], 0.4, 1e-12);  // Shepard mean inside the soil
+    EXPECT_NEAR(f.particles.mass[i], f.porosity[static_cast<std::size_t>(i)] * 1000.0 * 1e-4, 1e-12);
+    EXPECT_NEAR(f.particles.pressure[i], 0.0, 1e-6);  // the true density rho / n is rho0
+  }
+}
+
+TEST(Seepage, DragObeysNewtonsThirdLawToRoundOff) {
+  auto sim = make(periodic_scene(""));
+  // Disorder the two sets and give them different velocities, so every pair has its own weight.
+  auto& w = sim->fluids()[0].particles;
+  auto& s = sim->soils()[0].particles;
+  for (Index i = 0; i < w.size(); ++i) {
+    w.x[i] = sim->domain().wrap(w.x[i] + Vec<2>(0.002 * std::sin(1.7 * i), 0.002 * std::cos(2.3 * i)));
+    w.v[i] = Vec<2>(0.01 * std::sin(0.9 * i), -0.02 + 0.005 * std::cos(1.1 * i));
+  }
+  for (Index i = 0; i < s.size(); ++i) s.v[i] = Vec<2>(0.003 * std::cos(0.7 * i), 0.004 * std::sin(1.3 * i));
+  sim->step();
+  Vec<2> on_water = Vec<2>::Zero(), on_soil = Vec<2>::Zero();
+  Real scale = 0.0;
+  const auto& fw = sim->fluids()[0];
+  const auto& fs = sim->soils()[0];
+  for (Index i = 0; i < w.size(); ++i) {
+    on_water += w.mass[i] * fw.drag[static_cast<std::size_t>(i)];
+    scale += w.mass[i] * fw.drag[static_cast<std::size_t>(i)].norm();
+  }
+  for (Index i = 0; i < s.size(); ++i) on_soil += s.mass[i] * fs.drag[static_cast<std::size_t>(i)];
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT((on_water + on_soil).norm(), 1e-12 * scale);
+  EXPECT_GT(on_water.norm(), 1e-3 * scale);  // the drag is not zero by symmetry
+}
+
+TEST(Seepage, SteadyFlowThroughAFixedSkeletonIsDarcy) {
+  // Gravity alone drives the water (no pressure gradient in a periodic box): i = 1, so q = n (v_w - v_s) = k.
+  auto sim = make(periodic_scene("fixed = true"));
+  const Real k = 0.01, n = 0.4;
+  const Real tau = k / (n * 9.81);  // relaxation time of the drag, 2.5 ms
+  while (sim->time() < 12.0 * tau) sim->step();
+  const auto& f = sim->fluids()[0];
+  Real q = 0.0;
+  for (Index i = 0; i < f.particles.size(); ++i)
+    q += f.porosity[static_cast<std::size_t>(i)] * f.particles.v[i].y() / static_cast<Real>(f.particles.size());
+  EXPECT_NEAR(-q, k, 0.005 * k);
+}
+
+TEST(Seepage, FreeSkeletonAndWaterFallTogether) {
+  // Without a fixed skeleton both phases fall freely with g: no relative velocity builds up, so no drag.
+  auto sim = make(periodic_scene(""));
+  for (int s = 0; s < 200; ++s) sim->step();
+  const auto& w = sim->fluids()[0].particles;
+  const auto& s = sim->soils()[0].particles;
+  for (Index i = 0; i < w.size(); ++i) EXPECT_NEAR(w.v[i].y(), s.v[i].y(), 1e-6);
+  EXPECT_NEAR(s.v[0].y(), -9.81 * sim->time(), 1e-6);
+}
+
+TEST(Seepage, NeedsGravityAndAStableDragStep) {
+  auto config = sph::io::Config::parse(periodic_scene("", "[0.0, 0.0]"), "scene.toml");
+  auto scene = sph::io::build_scene<2>(config, 0.01);
+  EXPECT_THAT([&] { scene.sim->initialise(); }, testing::ThrowsMessage<std::invalid_argument>(HasSubstr("gravity")));
+
+  std::string text = periodic_scene("");
+  text.replace(text.find("permeability = 0.01"), 19, "permeability = 1e-6");
+  auto config2 = sph::io::Config::parse(text, "scene.toml");
+  auto scene2 = sph::io::build_scene<2>(config2, 0.01);
+  EXPECT_THAT([&] { scene2.sim->initialise(); },
+              testing::ThrowsMessage<std::invalid_argument>(HasSubstr("drag limit")));
+}
+
+TEST(Seepage, BadParametersNameTheKey) {
+  std::string text = periodic_scene("");
+  text.replace(text.find("porosity = 0.4"), 14, "porosity = 1.2");
+  EXPECT_THAT([&] { sph::io::build_scene<2>(sph::io::Config::parse(text, "scene.toml"), 0.01); },
+              testing::ThrowsMessage<sph::io::CaseFileError>(HasSubstr("porosity")));
+}
+
+}  // namespace

@@ -1,0 +1,321 @@
+/// falling_head (paper §5.3, Table 3): water drains from a standpipe down through a saturated soil sample into a
+/// tail pipe. At every output time the Darcy permeability k_sph = n v_pore / i (v_pore relative to the soil in
+/// the middle of the sample, i = h / L) is compared with the input k; q against i must be a line through the
+/// origin; ln h(t) must fall with the slope of Darcy's law; water mass is conserved and the skeleton stays put.
+#include "cases.hpp"
+
+#include <sph/io/scene.hpp>
+#include <sph/scheme/driver.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <optional>
+
+namespace sph::verify {
+namespace {
+
+constexpr int Dim = 2;
+
+struct Sample {
+  Real t = 0, level_up = 0, level_tail = 0, q = 0, porosity = 0;
+};
+
+struct Run {
+  Real k = 0.0;
+  std::vector<Sample> series{};
+  Real max_k_error = 0.0, mean_k = 0.0;   ///< over output times after the start-up
+  Real slope = 0.0, intercept = 0.0, q_max = 0.0;  ///< q = slope i + intercept
+  Real decay = 0.0, drop = 0.0;           ///< fitted d ln h / dt, and 1 - h_end / h_0
+  Real mass_error = 0.0;                  ///< relative change of the water mass
+  Real max_displacement = 0.0, settlement = 0.0;  ///< soil skeleton [m]
+  Real volume_balance = 0.0;              ///< tail rise / standpipe fall (times W_t / W_s)
+  Index soil = 0, water = 0;
+};
+
+/// Least-squares line y = a x + b.
+std::pair<Real, Real> fit_line(const std::vector<Real>& x, const std::vector<Real>& y) {
+  const auto n = static_cast<Real>(x.size());
+  Real sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sx += x[i];
+    sy += y[i];
+    sxx += x[i] * x[i];
+    sxy += x[i] * y[i];
+  }
+  const Real a = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {a, (sy - a * sx) / n};
+}
+
+class FallingHead final : public Case {
+ public:
+  void setup(const io::Config& config, const io::Config& tier, const RunContext&) override {
+    config_ = config;
+    const auto chk = config.table("check");
+    auto four = [&](std::string_view key, std::size_t n) {
+      auto v = chk.reals(key);
+      if (v.size() != n) chk.fail(key, fmt::format("needs {} numbers", n));
+      return v;
+    };
+    sample_ = four("sample", 4);
+    tail_ = four("tail", 2);
+    middle_ = four("middle", 2);
+    if (!(middle_[0] > sample_[1] && middle_[1] < sample_[3]))
+      chk.fail("middle", "the middle section must lie inside the sample");
+    up0_ = chk.real("standpipe_level", io::Bounds::positive());
+    tail0_ = chk.real("tail_level", io::Bounds::positive());
+    if (!(up0_ > tail0_)) chk.fail("standpipe_level", "must be above tail_level (water flows down the sample)");
+    skip_ = chk.real("skip", io::Bounds::non_negative());
+    k_tol_ = chk.real("k_tolerance", io::Bounds::positive());
+    icpt_tol_ = chk.real("intercept_tolerance", io::Bounds::positive());
+    decay_tol_ = chk.real("decay_tolerance", io::Bounds::positive());
+    decay_min_drop_ = chk.real("decay_min_drop", io::Bounds::positive());
+    disp_tol_ = chk.real("displacement_tolerance", io::Bounds::positive());
+    std::vector<Real> ks;
+    for (const auto& r : chk.tables("run")) ks.push_back(r.real("k", io::Bounds::positive()));
+    if (ks.empty()) chk.fail("run", "at least one [[check.run]] with k is required");
+    dx_ = tier.real("dx", io::Bounds::positive());
+    end_ = tier.real("end", io::Bounds::positive());
+    if (!(end_ > skip_ + 0.1)) tier.fail("end", fmt::format("must exceed skip + 0.1 s = {} s", skip_ + 0.1));
+    for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(ks.size()) - 1)))
+      runs_.push_back({ks[static_cast<std::size_t>(k)]});
+    if (runs_.empty()) tier.fail("runs", "at least one run is required");
+    auto scene = io::build_scene<Dim>(config, dx_);
+    const auto& sim = *scene.sim;
+    if (sim.soils().size() != 1 || sim.fluids().size() != 1 || !sim.soils()[0].seepage.enabled())
+      config.fail("soil", "falling_head needs one [[soil]] with [soil.seepage] and one [[fluid]]");
+    if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
+      config.fail("soil", "falling_head sets the K0 state from nu: use model = \"drucker_prager\"");
+    series_every_ = scene.output.series_every;
+    L_ = sample_[3] - sample_[1];
+    Ws_ = sample_[2] - sample_[0];
+    Wt_ = tail_[1] - tail_[0];
+  }
+
+  void run(const RunContext& ctx) override {
+    for (std::size_t k = 0; k < runs_.size(); ++k) run_one(runs_[k], ctx, k);
+  }
+
+  void evaluate(CheckList& checks) override {
+    const Real rate = 1.0 + Ws_ / Wt_;  // h(t) = h0 exp(-rate k t / L)
+    const std::string darcy = "Darcy (1856): q = k i, i = h / L";
+    for (const auto& r : runs_) {
+      const std::string tag = fmt::format("k = {} cm/s", r.k * 100.0);
+      checks.at_most(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error,
+                     0.0, k_tol_, "-", darcy + "; k_sph = n v_pore / i (REFERENCE.md: within 5 % at every output time)");
+      checks.at_most(fmt::format("|intercept| / q_max of the q-i line, {}", tag), std::abs(r.intercept) / r.q_max, 0.0,
+                     icpt_tol_, "-", darcy + ": a line through the origin (REFERENCE.md: below 5 %)");
+      if (r.drop >= decay_min_drop_)
+        checks.relative(fmt::format("d ln h / dt, {}", tag), r.decay, -rate * r.k / L_, decay_tol_, "1/s",
+                        fmt::format("h = h0 exp(-(1 + W_s/W_t) k t / L), W_s/W_t = {:.3g} (REFERENCE.md: within 10 %)",
+                                    Ws_ / Wt_));
+      else
+        checks.info(fmt::format("d ln h / dt, {} (h fell {:.2f} %: too little to check)", tag, 100.0 * r.drop),
+                    r.decay, "1/s", fmt::format("Darcy {:.5g}", -rate * r.k / L_));
+      checks.at_most(fmt::format("relative change of the water mass, {}", tag), r.mass_error, 0.0, 1e-12, "-",
+                     fmt::format("mass conservation: {} water particles of constant mass, none lost", r.water));
+      checks.at_most(fmt::format("largest soil displacement / dx, {}", tag), r.max_displacement / dx_, 0.0, disp_tol_,
+                     "-", "the skeleton stays in place (REFERENCE.md); no particle moves half a spacing");
+      checks.info(fmt::format("mean k_sph / k, {}", tag), r.mean_k / r.k, "-",
+                  fmt::format("{} output times; q-i slope / k = {:.4f}", r.series.size(), r.slope / r.k));
+      checks.info(fmt::format("tail rise / standpipe fall x W_t/W_s, {}", tag), r.volume_balance, "-",
+                  "1 if the water's volume is conserved (levels from the top particle row; resolution ~1 mm)");
+      checks.info(fmt::format("settlement of the sample's top, {}", tag), r.settlement, "m",
+                  fmt::format("{} soil particles; elastic compression under the seepage force", r.soil));
+    }
+  }
+
+ private:
+  /// Level of the free surface over x in [x0, x1]: the mean height of the top particle row plus dx/2.
+  Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
+    Real top = -1e300;
+    for (Index i = 0; i < p.size(); ++i)
+      if (p.x[i][0] > x0 && p.x[i][0] < x1) top = std::max(top, p.x[i][1]);
+    Real s = 0;
+    int n = 0;
+    for (Index i = 0; i < p.size(); ++i)
+      if (p.x[i][0] > x0 && p.x[i][0] < x1 && p.x[i][1] > top - 0.5 * dx_) {
+        s += p.x[i][1];
+        ++n;
+      }
+    return s / n + 0.5 * dx_;
+  }
+
+  /// Steady-seepage initial state: pore pressure from the head (linear through the sample), water densities from
+  /// the equation of state (apparent: times the porosity), effective stress from the weight and seepage force.
+  void initial_state(Simulation<Dim>& sim) const {
+    auto& F = sim.fluids()[0];
+    auto& S = sim.soils()[0];
+    const Real g = sim.gravity().norm(), rho_w = F.water.rho0();
+    const Real y0 = sample_[1], y1 = sample_[3];
+    auto in_sample_column = [&](const Vec<Dim>& x) { return x[0] < sample_[2]; };
+    auto head = [&](const Vec<Dim>& x) {
+      if (!in_sample_column(x) || x[1] < y0) return tail0_;
+      if (x[1] > y1) return up0_;
+      return tail0_ + (up0_ - tail0_) * (x[1] - y0) / L_;
+    };
+    auto& w = F.particles;
+    for (Index i = 0; i < w.size(); ++i) {
+      const Real p = std::max(0.0, rho_w * g * (head(w.x[i]) - w.x[i][1]));
+      w.rho[i] = F.porosity[static_cast<std::size_t>(i)] * F.water.density(p);
+    }
+    const Real n = S.seepage.porosity;
+    const Real i0 = (up0_ - tail0_) / L_;
+    const Real gamma_eff = (S.rho0 - (1.0 - n) * rho_w) * g + i0 * rho_w * g;  // gamma' + i gamma_w
+    const auto& dp = std::get<DruckerPrager>(S.material).params();
+    const Real K0 = dp.nu / (1.0 - dp.nu);
+    auto& s = S.particles;
+    for (Index i = 0; i < s.size(); ++i) {
+      const Real sv = -gamma_eff * (y1 - s.x[i][1]);
+      s.stress[i] = Tensor3::Zero();
+      s.stress[i].diagonal() << K0 * sv, sv, K0 * sv;
+      s.pressure[i] = -s.stress[i].trace() / 3.0;
+    }
+  }
+
+  Sample measure(const Simulation<Dim>& sim) const {
+    Sample out;
+    out.t = sim.time();
+    std::tie(out.q, out.porosity) = measure_flux(sim);
+    out.level_up = level(sim.fluids()[0].particles, sample_[0], sample_[2]);
+    out.level_tail = level(sim.fluids()[0].particles, tail_[0], tail_[1]);
+    return out;
+  }
+
+  /// Darcy flux (downwards positive) q = n (v_w - v_s), averaged over the middle section, and the mean n there.
+  std::pair<Real, Real> measure_flux(const Simulation<Dim>& sim) const {
+    const auto& F = sim.fluids()[0];
+    const auto& w = F.particles;
+    const auto& s = sim.soils()[0].particles;
+    const Real margin = 2.0 * sim.h();  // away from the side walls
+    auto in_middle = [&](const Vec<Dim>& x) {
+      return x[0] > sample_[0] + margin && x[0] < sample_[2] - margin && x[1] > middle_[0] && x[1] < middle_[1];
+    };
+    Real nv = 0, nsum = 0, vs = 0;
+    int nw = 0, ns = 0;
+    for (Index i = 0; i < w.size(); ++i)
+      if (in_middle(w.x[i])) {
+        const Real n = F.porosity.empty() ? 1.0 : F.porosity[static_cast<std::size_t>(i)];
+        nv += n * w.v[i][1];
+        nsum += n;
+        ++nw;
+      }
+    for (Index i = 0; i < s.size(); ++i)
+      if (in_middle(s.x[i])) {
+        vs += s.v[i][1];
+        ++ns;
+      }
+    const Real n = nsum / nw;
+    return {-(nv / nw - n * vs / ns), n};
+  }
+
+  void run_one(Run& r, const RunContext& ctx, std::size_t k) {
+    auto scene = io::build_scene<Dim>(*config_, dx_);
+    auto& sim = *scene.sim;
+    sim.soils()[0].seepage.permeability = r.k;
+    initial_state(sim);
+    sim.initialise();
+    const auto& w = sim.fluids()[0].particles;
+    const auto& s = sim.soils()[0].particles;
+    r.water = w.size();
+    r.soil = s.size();
+    Real m0 = 0;
+    for (Index i = 0; i < w.size(); ++i) m0 += w.mass[i];
+    const auto x0 = s.x;
+    // q is averaged over each output interval (every step): the WCSPH pressure noise of the pore water drives
+    // a flux noise k dp / (gamma_w l) that a single instant would sample; levels are read at the output time.
+    std::vector<Observer<Dim>> obs;
+    Real q_sum = 0.0;
+    int q_count = 0;
+    obs.push_back({0.0, [&](const Simulation<Dim>& sm) {
+                     q_sum += measure_flux(sm).first;
+                     ++q_count;
+                   }});
+    obs.push_back({series_every_, [&](const Simulation<Dim>& sm) {
+                     auto smp = measure(sm);
+                     if (q_count > 0) smp.q = q_sum / q_count;
+                     q_sum = 0.0;
+                     q_count = 0;
+                     r.series.push_back(smp);
+                   }});
+    run_until<Dim>(sim, end_, obs, [&](const ProgressInfo& pi) {
+      ctx.progress((static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(runs_.size()),
+                   fmt::format("k = {} cm/s, dx = {} m: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s", r.k * 100,
+                               dx_, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
+    });
+    Real m1 = 0;
+    for (Index i = 0; i < w.size(); ++i) m1 += w.mass[i];
+    r.mass_error = std::abs(m1 / m0 - 1.0);
+    Real top0 = -1e300, top1 = -1e300;
+    for (Index i = 0; i < s.size(); ++i) {
+      r.max_displacement = std::max(r.max_displacement, (s.x[i] - x0[i]).norm());
+      top0 = std::max(top0, x0[i][1]);
+      top1 = std::max(top1, s.x[i][1]);
+    }
+    r.settlement = top0 - top1;
+    evaluate_run(r);
+    write(r, ctx, k, sim);
+  }
+
+  void evaluate_run(Run& r) const {
+    std::vector<Real> is, qs, ts, lnh;
+    Real sum_k = 0;
+    for (const auto& smp : r.series) {
+      if (smp.t < skip_ - 1e-12) continue;
+      const Real h = smp.level_up - smp.level_tail, i = h / L_;
+      is.push_back(i);
+      qs.push_back(smp.q);
+      ts.push_back(smp.t);
+      lnh.push_back(std::log(h));
+      const Real ksph = smp.q / i;
+      sum_k += ksph;
+      r.max_k_error = std::max(r.max_k_error, std::abs(ksph / r.k - 1.0));
+      r.q_max = std::max(r.q_max, std::abs(smp.q));
+    }
+    r.mean_k = sum_k / static_cast<Real>(is.size());
+    std::tie(r.slope, r.intercept) = fit_line(is, qs);
+    r.decay = fit_line(ts, lnh).first;
+    const auto& a = r.series.front();
+    const auto& b = r.series.back();
+    r.drop = 1.0 - (b.level_up - b.level_tail) / (a.level_up - a.level_tail);
+    r.volume_balance = (b.level_tail - a.level_tail) * Wt_ / ((a.level_up - b.level_up) * Ws_);
+  }
+
+  void write(const Run& r, const RunContext& ctx, std::size_t k, const Simulation<Dim>& sim) const {
+    std::ofstream csv(ctx.out_dir / fmt::format("series_{}.csv", k));
+    csv << fmt::format("# falling head, k = {} m/s, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k, dx_, L_, Ws_,
+                       Wt_)
+        << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity\n";
+    for (const auto& smp : r.series) {
+      const Real h = smp.level_up - smp.level_tail;
+      csv << fmt::format("{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
+                         smp.q / (h / L_), smp.porosity);
+    }
+    std::ofstream pc(ctx.out_dir / fmt::format("particles_{}.csv", k));
+    pc << fmt::format("# particles at t = {} s, k = {} m/s\nset,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa\n"
+                      "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n",
+                      sim.time(), r.k);
+    const auto& F = sim.fluids()[0];
+    for (Index i = 0; i < F.particles.size(); ++i)
+      pc << fmt::format("water,{},{},{},{},{},{}\n", F.particles.x[i][0], F.particles.x[i][1], F.particles.v[i][0],
+                        F.particles.v[i][1], F.porosity[static_cast<std::size_t>(i)], F.particles.pressure[i]);
+    const auto& s = sim.soils()[0].particles;
+    for (Index i = 0; i < s.size(); ++i)
+      pc << fmt::format("soil,{},{},{},{},{},{}\n", s.x[i][0], s.x[i][1], s.v[i][0], s.v[i][1],
+                        sim.soils()[0].seepage.porosity_at(s.rho[i], sim.soils()[0].rho0), -s.stress[i](1, 1));
+  }
+
+  std::optional<io::Config> config_;
+  std::vector<Real> sample_, tail_, middle_;
+  Real up0_ = 0, tail0_ = 0, skip_ = 0, k_tol_ = 0, icpt_tol_ = 0, decay_tol_ = 0, decay_min_drop_ = 0, disp_tol_ = 0;
+  Real dx_ = 0, end_ = 0, series_every_ = 0, L_ = 0, Ws_ = 0, Wt_ = 0;
+  std::vector<Run> runs_;
+};
+
+}  // namespace
+
+std::unique_ptr<Case> make_falling_head() { return std::make_unique<FallingHead>(); }
+
+}  // namespace sph::verify
