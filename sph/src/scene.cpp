@@ -124,7 +124,8 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     if (sc.has("fixed")) set.fixed = sc.boolean("fixed");
     if (sc.has("seepage")) {
       const auto pc = sc.table("seepage");
-      set.seepage = Seepage::make(pc.real("porosity", Bounds::open(0.0, 1.0)), pc.real("permeability", Bounds::positive()));
+      set.seepage =
+          Seepage::make(pc.real("porosity", Bounds::open(0.0, 1.0)), pc.real("permeability", Bounds::positive()));
     }
     if (sc.has("artificial_stress")) {
       const auto ac = sc.table("artificial_stress");

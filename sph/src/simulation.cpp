@@ -89,8 +89,8 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
       const Real n = f.seepage.porosity, rho_w = fluids_.front().water.rho0();
       const Real rate = f.seepage.drag_rate(n, g) * (1.0 + n * rho_w / f.rho0);
       tighten(lim, 2.0 / rate, "drag",
-              fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})", n,
-                          f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
+              fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
+                          n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
     }
   if (g > 0.0)
     tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
@@ -679,7 +679,8 @@ Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
       const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
       const Real r = xij.norm();
       grad_p += (q.mass[j] / q.rho[j] * (q.pressure[j] - ps) * W.dWdr_over_r(r)) * xij;
-      // The reaction of the water's drag on this pair: m_a w_as (n_a g / k)(v_a - v_s) / m_s, w_as = (theta_a / S_a) V_s W.
+      // The reaction of the water's drag on this pair: m_a w_as (n_a g / k)(v_a - v_s) / m_s, w_as = (theta_a / S_a)
+      // V_s W.
       const Real c = F.drag_scale[ju] * S.seepage.drag_rate(F.porosity[ju], g);
       const Real w_as = p.mass[i] / p.rho[i] * W.W(r);
       drag += (q.mass[j] * c * w_as / p.mass[i]) * (q.v[j] - p.v[i]);

@@ -22,7 +22,8 @@ using testing::HasSubstr;
 std::string periodic_scene(const std::string& soil_extra, const std::string& gravity = "[0.0, -9.81]") {
   return R"(
 dimension = 2
-gravity = )" + gravity +
+gravity = )" +
+         gravity +
          R"(
 [kernel]
 name = "cubic_spline"
@@ -61,7 +62,8 @@ beta = 0.0
 xsph = 0.0
 damping = 0.0
 initial_stress = [0.0, 0.0, 0.0]
-)" + soil_extra + R"(
+)" + soil_extra +
+         R"(
 [soil.material]
 model = "linear_elastic"
 E = 1.0e6

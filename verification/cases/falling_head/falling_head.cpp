@@ -26,12 +26,12 @@ struct Sample {
 struct Run {
   Real k = 0.0;
   std::vector<Sample> series{};
-  Real max_k_error = 0.0, mean_k = 0.0;   ///< over output times after the start-up
+  Real max_k_error = 0.0, mean_k = 0.0;            ///< over output times after the start-up
   Real slope = 0.0, intercept = 0.0, q_max = 0.0;  ///< q = slope i + intercept
-  Real decay = 0.0, drop = 0.0;           ///< fitted d ln h / dt, and 1 - h_end / h_0
-  Real mass_error = 0.0;                  ///< relative change of the water mass
-  Real max_displacement = 0.0, settlement = 0.0;  ///< soil skeleton [m]
-  Real volume_balance = 0.0;              ///< tail rise / standpipe fall (times W_t / W_s)
+  Real decay = 0.0, drop = 0.0;                    ///< fitted d ln h / dt, and 1 - h_end / h_0
+  Real mass_error = 0.0;                           ///< relative change of the water mass
+  Real max_displacement = 0.0, settlement = 0.0;   ///< soil skeleton [m]
+  Real volume_balance = 0.0;                       ///< tail rise / standpipe fall (times W_t / W_s)
   Index soil = 0, water = 0;
 };
 
@@ -103,17 +103,17 @@ class FallingHead final : public Case {
     const std::string darcy = "Darcy (1856): q = k i, i = h / L";
     for (const auto& r : runs_) {
       const std::string tag = fmt::format("k = {} cm/s", r.k * 100.0);
-      checks.at_most(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error,
-                     0.0, k_tol_, "-", darcy + "; k_sph = n v_pore / i (REFERENCE.md: within 5 % at every output time)");
+      checks.at_most(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error, 0.0,
+                     k_tol_, "-", darcy + "; k_sph = n v_pore / i (REFERENCE.md: within 5 % at every output time)");
       checks.at_most(fmt::format("|intercept| / q_max of the q-i line, {}", tag), std::abs(r.intercept) / r.q_max, 0.0,
                      icpt_tol_, "-", darcy + ": a line through the origin (REFERENCE.md: below 5 %)");
       if (r.drop >= decay_min_drop_)
-        checks.relative(fmt::format("d ln h / dt, {}", tag), r.decay, -rate * r.k / L_, decay_tol_, "1/s",
-                        fmt::format("h = h0 exp(-(1 + W_s/W_t) k t / L), W_s/W_t = {:.3g} (REFERENCE.md: within 10 %)",
-                                    Ws_ / Wt_));
+        checks.relative(
+            fmt::format("d ln h / dt, {}", tag), r.decay, -rate * r.k / L_, decay_tol_, "1/s",
+            fmt::format("h = h0 exp(-(1 + W_s/W_t) k t / L), W_s/W_t = {:.3g} (REFERENCE.md: within 10 %)", Ws_ / Wt_));
       else
-        checks.info(fmt::format("d ln h / dt, {} (h fell {:.2f} %: too little to check)", tag, 100.0 * r.drop),
-                    r.decay, "1/s", fmt::format("Darcy {:.5g}", -rate * r.k / L_));
+        checks.info(fmt::format("d ln h / dt, {} (h fell {:.2f} %: too little to check)", tag, 100.0 * r.drop), r.decay,
+                    "1/s", fmt::format("Darcy {:.5g}", -rate * r.k / L_));
       checks.at_most(fmt::format("relative change of the water mass, {}", tag), r.mass_error, 0.0, 1e-12, "-",
                      fmt::format("mass conservation: {} water particles of constant mass, none lost", r.water));
       checks.at_most(fmt::format("largest soil displacement / dx, {}", tag), r.max_displacement / dx_, 0.0, disp_tol_,
@@ -294,9 +294,10 @@ class FallingHead final : public Case {
                          smp.q / (h / L_), smp.porosity);
     }
     std::ofstream pc(ctx.out_dir / fmt::format("particles_{}.csv", k));
-    pc << fmt::format("# particles at t = {} s, k = {} m/s\nset,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa\n"
-                      "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n",
-                      sim.time(), r.k);
+    pc << fmt::format(
+        "# particles at t = {} s, k = {} m/s\nset,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa\n"
+        "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n",
+        sim.time(), r.k);
     const auto& F = sim.fluids()[0];
     for (Index i = 0; i < F.particles.size(); ++i)
       pc << fmt::format("water,{},{},{},{},{},{}\n", F.particles.x[i][0], F.particles.x[i][1], F.particles.v[i][0],

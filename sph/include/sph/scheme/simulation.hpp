@@ -62,8 +62,8 @@ struct FluidSet {
   Real beta = 0.0;   ///< artificial viscosity beta
   Real xsph = 0.0;   ///< XSPH epsilon in [0, 1]
   // Scratch of the current step (not state; refilled every step):
-  std::vector<Real> porosity{};      ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
-  std::vector<Real> drag_scale{};    ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
+  std::vector<Real> porosity{};    ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
+  std::vector<Real> drag_scale{};  ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
   std::vector<Vec<Dim>> drag{};    ///< acceleration from the soil's drag [m/s^2]
 };
 
@@ -94,7 +94,7 @@ struct SoilSet {
   /// densities are the soil's partial density (1 - n) rho_grain and the stress is the effective stress.
   Seepage seepage{};
   std::vector<Real> pore_pressure{};  ///< p_w interpolated from the water at each particle (scratch) [Pa]
-  std::vector<Vec<Dim>> drag{};     ///< acceleration from the water's drag (scratch) [m/s^2]
+  std::vector<Vec<Dim>> drag{};       ///< acceleration from the water's drag (scratch) [m/s^2]
 
   /// P-wave speed sqrt((K + 4G/3)/rho0): the CFL and artificial-viscosity sound speed.
   Real sound_speed() const {
@@ -113,7 +113,7 @@ struct BoundarySet {
   bool permeable = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
-  std::vector<Vec<Dim>> soil_vbc;  ///< velocity shown to the soil (no-slip or free-slip extrapolation)
+  std::vector<Vec<Dim>> soil_vbc;    ///< velocity shown to the soil (no-slip or free-slip extrapolation)
   std::vector<Real> solid_fraction;  ///< phi_w of a coupled soil (physics/seepage.hpp)
   std::vector<Real> soil_presence;   ///< pi_w
 };
