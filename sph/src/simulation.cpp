@@ -109,8 +109,7 @@ void Simulation<Dim>::initialise() {
   };
   for (const auto& f : fluids_) inside(f.particles);
   for (const auto& f : soils_) inside(f.particles);
-  coupled_ = false;
-  for (const auto& f : soils_) coupled_ = coupled_ || (f.seepage.enabled() && !fluids_.empty());
+  coupled_ = has_coupling();
   if (coupled_ && !(gravity_.norm() > 0.0))
     throw std::invalid_argument(
         "a soil with seepage needs gravity: the permeability k is defined through the unit weight of water rho_w g");
@@ -131,9 +130,14 @@ void Simulation<Dim>::initialise() {
 }
 
 template <int Dim>
+bool Simulation<Dim>::has_coupling() const {
+  if (fluids_.empty()) return false;
+  return std::any_of(soils_.begin(), soils_.end(), [](const auto& f) { return f.seepage.enabled(); });
+}
+
+template <int Dim>
 void Simulation<Dim>::saturate_pores() {
-  coupled_ = false;
-  for (const auto& f : soils_) coupled_ = coupled_ || (f.seepage.enabled() && !fluids_.empty());
+  coupled_ = has_coupling();
   if (!coupled_) return;
   build_neighbors();
   boundary_from_soil();

@@ -5,6 +5,20 @@
 
 namespace sph::verify {
 
+Line fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) throw std::invalid_argument("fit_line: x and y differ in length");
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const auto n = static_cast<double>(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    sx += x[k];
+    sy += y[k];
+    sxx += x[k] * x[k];
+    sxy += x[k] * y[k];
+  }
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {(sy - b * sx) / n, b};
+}
+
 double observed_order(const std::vector<double>& dx, const std::vector<double>& err) {
   if (dx.size() != err.size()) throw std::invalid_argument("observed_order: dx and err differ in length");
   double sx = 0, sy = 0, sxx = 0, sxy = 0;

@@ -3,6 +3,7 @@
 /// the middle of the sample, i = h / L) is compared with the input k; q against i must be a line through the
 /// origin; ln h(t) must fall with the slope of Darcy's law; water mass is conserved and the skeleton stays put.
 #include "cases.hpp"
+#include "convergence.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/scheme/driver.hpp>
@@ -34,20 +35,6 @@ struct Run {
   Real volume_balance = 0.0;                       ///< tail rise / standpipe fall (times W_t / W_s)
   Index soil = 0, water = 0;
 };
-
-/// Least-squares line y = a x + b.
-std::pair<Real, Real> fit_line(const std::vector<Real>& x, const std::vector<Real>& y) {
-  const auto n = static_cast<Real>(x.size());
-  Real sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sx += x[i];
-    sy += y[i];
-    sxx += x[i] * x[i];
-    sxy += x[i] * y[i];
-  }
-  const Real a = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return {a, (sy - a * sx) / n};
-}
 
 class FallingHead final : public Case {
  public:
@@ -275,8 +262,10 @@ class FallingHead final : public Case {
       r.q_max = std::max(r.q_max, std::abs(smp.q));
     }
     r.mean_k = sum_k / static_cast<Real>(is.size());
-    std::tie(r.slope, r.intercept) = fit_line(is, qs);
-    r.decay = fit_line(ts, lnh).first;
+    const Line qi = fit_line(is, qs);
+    r.slope = qi.slope;
+    r.intercept = qi.intercept;
+    r.decay = fit_line(ts, lnh).slope;
     const auto& a = r.series.front();
     const auto& b = r.series.back();
     r.drop = 1.0 - (b.level_up - b.level_tail) / (a.level_up - a.level_tail);

@@ -2,6 +2,7 @@
 /// Checks the elastic shear modulus, the yield plateau tau_y = k_c + 3 alpha_phi p0 for each run, and the
 /// D-P constants recovered by regression of the yielded stress path (I1, sqrt(J2)).
 #include "cases.hpp"
+#include "convergence.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/materials/invariants.hpp>
@@ -24,20 +25,6 @@ struct Run {
   std::vector<Real> nominal_gamma;            ///< V t / H, for comparison
 };
 
-/// Least-squares line y = a + b x; returns {a, b}.
-std::pair<Real, Real> fit_line(const std::vector<Real>& x, const std::vector<Real>& y) {
-  Real sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const auto n = static_cast<Real>(x.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k];
-    sy += y[k];
-    sxx += x[k] * x[k];
-    sxy += x[k] * y[k];
-  }
-  const Real b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return {(sy - b * sx) / n, b};
-}
-
 class SimpleShear final : public Case {
  public:
   void setup(const io::Config& config, const io::Config& tier, const RunContext&) override {
@@ -54,7 +41,8 @@ class SimpleShear final : public Case {
     tol_tau_ = chk.real("tau_tolerance", io::Bounds::positive());
     tol_fit_ = chk.real("fit_tolerance", io::Bounds::positive());
     for (const auto& r : chk.tables("run"))
-      all_runs_.push_back({r.real("c", io::Bounds::non_negative()), r.real("p0", io::Bounds::positive()), {}, {}, {}, {}, {}});
+      all_runs_.push_back(
+          {r.real("c", io::Bounds::non_negative()), r.real("p0", io::Bounds::positive()), {}, {}, {}, {}, {}});
     if (all_runs_.empty()) chk.fail("run", "at least one [[check.run]] is required");
     dx_ = tier.real("dx", io::Bounds::positive());
     for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(all_runs_.size()) - 1)))
@@ -69,7 +57,8 @@ class SimpleShear final : public Case {
     for (std::size_t k = 0; k < runs_.size(); ++k) run_one(runs_[k], ctx, k);
     const DruckerPrager dp(base_);  // the analytic failure line sqrt(J2) = k_c - alpha_phi I1, for the figure
     std::ofstream line(ctx.out_dir / "dp_line.csv");
-    line << fmt::format("# Drucker-Prager failure line, c = {} Pa, fit {}\nI1_Pa,sqrtJ2_Pa\n", base_.c, to_string(base_.fit));
+    line << fmt::format("# Drucker-Prager failure line, c = {} Pa, fit {}\nI1_Pa,sqrtJ2_Pa\n", base_.c,
+                        to_string(base_.fit));
     for (const Real i1 : {0.0, -1.2e6}) line << fmt::format("{},{}\n", i1, dp.k_c() - dp.alpha_phi() * i1);
   }
 
@@ -101,7 +90,7 @@ class SimpleShear final : public Case {
         }
       }
       const std::string label = fmt::format("c = {} kPa, p0 = {} kPa", r.c / 1e3, r.p0 / 1e3);
-      const Real G = ge.size() >= 2 ? fit_line(ge, te).second : std::nan("");
+      const Real G = ge.size() >= 2 ? fit_line(ge, te).slope : std::nan("");
       checks.relative("G from the elastic slope, " + label, G, G_ref, tol_G_, "Pa", "G = E / (2 (1 + nu))");
       const Real tau_ref = dp.k_c() + 3.0 * dp.alpha_phi() * r.p0;
       checks.relative("yield plateau tau_y, " + label, np > 0 ? plateau / np : std::nan(""), tau_ref, tol_tau_, "Pa",
@@ -110,7 +99,7 @@ class SimpleShear final : public Case {
     // sqrt(J2) = k_c - alpha_phi I1 on the cone (tension positive): regression over the yielded points.
     const DruckerPrager dp(base_);
     if (yi1.size() >= 2) {
-      const auto [a, b] = fit_line(yi1, ysj2);
+      const auto [a, b] = fit_line(yi1, ysj2);  // intercept, slope
       checks.relative("alpha_phi from the yielded stress path", -b, dp.alpha_phi(), tol_fit_, "-", dp_src);
       checks.relative("k_c from the yielded stress path", a, dp.k_c(), tol_fit_, "Pa", dp_src);
     } else {
@@ -148,7 +137,7 @@ class SimpleShear final : public Case {
                        us.push_back(s.domain().displacement(p.x[i], x0[i])[0]);
                        ++n;
                      }
-                     r.gamma.push_back(fit_line(ys, us).second);
+                     r.gamma.push_back(fit_line(ys, us).slope);
                      r.nominal_gamma.push_back(V * s.time() / height_);
                      r.tau.push_back(tau / n);
                      r.i1.push_back(i1 / n);

@@ -182,6 +182,7 @@ class Simulation {
   void boundary_forces();
   void fluid_continuity();
   void boundary_from_soil();
+  bool has_coupling() const;  ///< a fluid set and a soil set with seepage are both present
   void porosity_from_soil();
   void fluid_pressure();
   void soil_pore_pressure();
