@@ -378,21 +378,32 @@ void Simulation<Dim>::fluid_continuity() {
           auto& F = fluids_[a];
           auto& p = F.particles;
           const bool xsph = F.xsph > 0.0;
+          const DensityDiffusion diffusion{F.delta, h_, F.water.c0()};
+          const bool porous = coupled_ && F.porosity.size() == static_cast<std::size_t>(p.size());
+          auto n_at = [&](Index j) { return porous ? F.porosity[static_cast<std::size_t>(j)] : 1.0; };
           for_each_particle(p.size(), [&](Index i) {
             Real drho = 0.0;
             Vec<Dim> dvx = Vec<Dim>::Zero();
             const Vec<Dim>& xi = p.x[i];
             const Vec<Dim>& vi = p.v[i];
+            const Real ni = n_at(i), rho_true_i = p.rho[i] / ni;
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& q = fluids_[s].particles;
               const auto& nl = ff_[a][s];
+              const bool diffuse = s == a && diffusion.enabled();
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(xi, q.x[j]);
                 const Real r = xij.norm();
+                const Real F_ij = W.dWdr_over_r(r);
                 const Vec<Dim> vij = vi - q.v[j];
                 // Also for pore water (apparent density): the volume-weighted form rho_i sum_j V_j v_ij . grad W was
                 // tried in the falling-head case and let the free water of its chamber go unstable.
-                drho += q.mass[j] * W.dWdr_over_r(r) * vij.dot(xij);
+                drho += q.mass[j] * F_ij * vij.dot(xij);
+                if (diffuse) {
+                  const Real nj = n_at(j);
+                  drho += diffusion.pair(p.pressure[i], q.pressure[j], 0.5 * (rho_true_i + q.rho[j] / nj), ni + nj,
+                                         -gravity_.dot(xij), F_ij, q.mass[j] / q.rho[j]);
+                }
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
               });
             }

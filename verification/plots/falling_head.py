@@ -31,7 +31,7 @@ def main(out):
     skip = 0.1  # s, as the case file's check.skip
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     (ax_qi, ax_kt), (ax_kk, ax_h) = axes
-    kin, kmean = [], []
+    kin, kmean, kcount = [], [], []
     for meta, c in runs:
         k, L = meta["k"], meta["L"]
         rate = 1.0 + meta["W_s"] / meta["W_t"]
@@ -40,16 +40,21 @@ def main(out):
         i = [c["i"][j] for j in keep]
         q = [c["q_m_per_s"][j] * 100 for j in keep]
         ksph = [c["k_sph_m_per_s"][j] * 100 for j in keep]
-        label = f"k = {k * 100:g} cm/s"
+        label = f"k = {k * 100:g} cm/s, h0 = {meta.get('h0', c['h_m'][0]):g} m"
         ax_qi.plot(i, q, "o", ms=3, label=label)
         ax_qi.plot([0, max(i)], [0, k * 100 * max(i)], "k-", lw=0.8)
         ax_kt.plot(t, ksph, "-", lw=1, label=label)
         ax_kt.axhline(k * 100, color="k", lw=0.6, ls="--")
-        kin.append(k * 100)
-        kmean.append(sum(ksph) / len(ksph))
         h0 = c["h_m"][0]
         ax_h.plot(c["t_s"], [h / h0 for h in c["h_m"]], "-", lw=1, label=label + " (SPH)")
         ax_h.plot(c["t_s"], [math.exp(-rate * k * tt / L) for tt in c["t_s"]], "k--", lw=0.8)
+        if k * 100 not in kin:  # one mean k_sph per k, over the output times of all its heads
+            kin.append(k * 100)
+            kmean.append(0.0)
+            kcount.append(0)
+        n = kin.index(k * 100)
+        kmean[n] += sum(ksph) / len(ksph)
+        kcount[n] += 1
     ax_qi.set_xlim(left=0)
     ax_qi.set_ylim(bottom=0)
     ax_qi.set_xlabel("hydraulic gradient i = h / L")
@@ -60,6 +65,7 @@ def main(out):
     ax_kt.set_ylabel("k_sph = q / i [cm/s]")
     ax_kt.set_title("k_sph at the output times (dashed: input k)")
     ax_kt.legend(fontsize=8)
+    kmean = [m / n for m, n in zip(kmean, kcount)]
     top = max(kin) * 1.2
     ax_kk.plot([0, top], [0, top], "k-", lw=0.8, label="k_sph = k")
     ax_kk.plot(kin, kmean, "o", label="SPH, mean over t")

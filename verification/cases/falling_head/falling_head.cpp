@@ -25,14 +25,15 @@ struct Sample {
 };
 
 struct Run {
-  Real k = 0.0;
+  Real k = 0.0, h0 = 0.0;  ///< permeability [m/s] and initial head [m]
   std::vector<Sample> series{};
-  Real max_k_error = 0.0, mean_k = 0.0;            ///< over output times after the start-up
-  Real slope = 0.0, intercept = 0.0, q_max = 0.0;  ///< q = slope i + intercept
-  Real decay = 0.0, drop = 0.0;                    ///< fitted d ln h / dt, and 1 - h_end / h_0
-  Real mass_error = 0.0;                           ///< relative change of the water mass
-  Real max_displacement = 0.0, settlement = 0.0;   ///< soil skeleton [m]
-  Real volume_balance = 0.0;                       ///< tail rise / standpipe fall (times W_t / W_s)
+  Real max_k_error = 0.0, mean_k = 0.0;  ///< over output times after the start-up
+  std::vector<Real> is{}, qs{};          ///< (i, q) at those output times, for the q-i line
+  Real q_max = 0.0;
+  Real decay = 0.0, drop = 0.0;                   ///< fitted d ln h / dt, and 1 - h_end / h_0
+  Real mass_error = 0.0;                          ///< relative change of the water mass
+  Real max_displacement = 0.0, settlement = 0.0;  ///< soil skeleton [m]
+  Real volume_balance = 0.0;                      ///< tail rise / standpipe fall (times W_t / W_s)
   Index soil = 0, water = 0;
 };
 
@@ -66,8 +67,14 @@ class FallingHead final : public Case {
     dx_ = tier.real("dx", io::Bounds::positive());
     end_ = tier.real("end", io::Bounds::positive());
     if (!(end_ > skip_ + 0.1)) tier.fail("end", fmt::format("must exceed skip + 0.1 s = {} s", skip_ + 0.1));
+    const auto heads = tier.reals("heads", io::Bounds::positive());
+    if (heads.empty()) tier.fail("heads", "at least one initial head is required");
+    for (const auto h0 : heads)
+      if (h0 > up0_ - tail0_ + 1e-12)
+        tier.fail("heads", fmt::format("{} m exceeds the standpipe's water, standpipe_level - tail_level = {} m", h0,
+                                       up0_ - tail0_));
     for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(ks.size()) - 1)))
-      runs_.push_back({ks[static_cast<std::size_t>(k)]});
+      for (const auto h0 : heads) runs_.push_back({ks[static_cast<std::size_t>(k)], h0});
     if (runs_.empty()) tier.fail("runs", "at least one run is required");
     auto scene = io::build_scene<Dim>(config, dx_);
     const auto& sim = *scene.sim;
@@ -88,12 +95,30 @@ class FallingHead final : public Case {
   void evaluate(CheckList& checks) override {
     const Real rate = 1.0 + Ws_ / Wt_;  // h(t) = h0 exp(-rate k t / L)
     const std::string darcy = "Darcy (1856): q = k i, i = h / L";
+    std::vector<Real> done;
+    for (const auto& r : runs_) {  // one q-i line per k, through the output times of all its heads
+      if (std::find(done.begin(), done.end(), r.k) != done.end()) continue;
+      done.push_back(r.k);
+      std::vector<Real> is, qs;
+      Real q_max = 0.0;
+      for (const auto& o : runs_)
+        if (o.k == r.k) {
+          is.insert(is.end(), o.is.begin(), o.is.end());
+          qs.insert(qs.end(), o.qs.begin(), o.qs.end());
+          q_max = std::max(q_max, o.q_max);
+        }
+      const Line qi = fit_line(is, qs);
+      const auto [i_lo, i_hi] = std::minmax_element(is.begin(), is.end());
+      checks.at_most(fmt::format("|intercept| / q_max of the q-i line, k = {} cm/s", r.k * 100.0),
+                     std::abs(qi.intercept) / q_max, 0.0, icpt_tol_, "-",
+                     fmt::format("{}: a line through the origin (REFERENCE.md: below 5 %); {} points, i from {:.3f} to "
+                                 "{:.3f}, slope / k = {:.4f}",
+                                 darcy, is.size(), *i_lo, *i_hi, qi.slope / r.k));
+    }
     for (const auto& r : runs_) {
-      const std::string tag = fmt::format("k = {} cm/s", r.k * 100.0);
+      const std::string tag = fmt::format("k = {} cm/s, h0 = {} m", r.k * 100.0, r.h0);
       checks.at_most(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error, 0.0,
                      k_tol_, "-", darcy + "; k_sph = n v_pore / i (REFERENCE.md: within 5 % at every output time)");
-      checks.at_most(fmt::format("|intercept| / q_max of the q-i line, {}", tag), std::abs(r.intercept) / r.q_max, 0.0,
-                     icpt_tol_, "-", darcy + ": a line through the origin (REFERENCE.md: below 5 %)");
       if (r.drop >= decay_min_drop_)
         checks.relative(
             fmt::format("d ln h / dt, {}", tag), r.decay, -rate * r.k / L_, decay_tol_, "1/s",
@@ -106,7 +131,7 @@ class FallingHead final : public Case {
       checks.at_most(fmt::format("largest soil displacement / dx, {}", tag), r.max_displacement / dx_, 0.0, disp_tol_,
                      "-", "the skeleton stays in place (REFERENCE.md); no particle moves half a spacing");
       checks.info(fmt::format("mean k_sph / k, {}", tag), r.mean_k / r.k, "-",
-                  fmt::format("{} output times; q-i slope / k = {:.4f}", r.series.size(), r.slope / r.k));
+                  fmt::format("{} output times", r.series.size()));
       checks.info(fmt::format("tail rise / standpipe fall x W_t/W_s, {}", tag), r.volume_balance, "-",
                   "1 if the water's volume is conserved (levels from the top particle row; resolution ~1 mm)");
       checks.info(fmt::format("settlement of the sample's top, {}", tag), r.settlement, "m",
@@ -130,9 +155,43 @@ class FallingHead final : public Case {
     return s / n + 0.5 * dx_;
   }
 
+  /// Starts the standpipe at `level` (at or below the case file's block): its water above is removed.
+  void lower_standpipe(Simulation<Dim>& sim, Real level) const {
+    auto& F = sim.fluids()[0];
+    const auto& w = F.particles;
+    ParticleSet<Dim> kept(w.name());
+    std::vector<Real> porosity;
+    for (Index i = 0; i < w.size(); ++i) {
+      if (w.x[i][0] < sample_[2] && w.x[i][1] > level) continue;
+      const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
+      kept.id[static_cast<std::size_t>(j)] = j;
+      porosity.push_back(F.porosity[static_cast<std::size_t>(i)]);
+    }
+    F.particles = std::move(kept);
+    F.porosity = std::move(porosity);
+  }
+
+  /// The steady Darcy flow of the initial head: q0 = k i0 down the standpipe (pore velocity q0 / n in the
+  /// sample), up the tail pipe at q0 W_s / W_t, and in the chamber of height H below the plate the
+  /// divergence-free field that turns it: u = q0 W_s (x - x0) / (W_s H) under the sample, q0 W_s / H under the
+  /// divider, falling linearly to 0 at the tail's far wall; v linear in y from 0 at the base.
+  Vec<Dim> steady_velocity(const Vec<Dim>& x, Real k, Real h0, Real n) const {
+    const Real q0 = k * h0 / L_, H = sample_[1];
+    const Real qt = q0 * Ws_ / Wt_;
+    if (x[1] >= H) {
+      if (x[0] < sample_[2]) return Vec<Dim>(0.0, -q0 / n);
+      if (x[0] > tail_[0]) return Vec<Dim>(0.0, qt);
+      return Vec<Dim>::Zero();
+    }
+    const Real eta = std::clamp(x[1] / H, 0.0, 1.0);
+    if (x[0] < sample_[2]) return Vec<Dim>(q0 * (x[0] - sample_[0]) / H, -q0 * eta);
+    if (x[0] < tail_[0]) return Vec<Dim>(q0 * Ws_ / H, 0.0);
+    return Vec<Dim>(qt * (tail_[1] - x[0]) / H, qt * eta);
+  }
+
   /// Steady-seepage initial state: pore pressure from the head (linear through the sample), water densities from
   /// the equation of state (apparent: times the porosity), effective stress from the weight and seepage force.
-  void initial_state(Simulation<Dim>& sim) const {
+  void initial_state(Simulation<Dim>& sim, const Run& r) const {
     auto& F = sim.fluids()[0];
     auto& S = sim.soils()[0];
     const Real g = sim.gravity().norm(), rho_w = F.water.rho0();
@@ -140,16 +199,17 @@ class FallingHead final : public Case {
     auto in_sample_column = [&](const Vec<Dim>& x) { return x[0] < sample_[2]; };
     auto head = [&](const Vec<Dim>& x) {
       if (!in_sample_column(x) || x[1] < y0) return tail0_;
-      if (x[1] > y1) return up0_;
-      return tail0_ + (up0_ - tail0_) * (x[1] - y0) / L_;
+      if (x[1] > y1) return tail0_ + r.h0;
+      return tail0_ + r.h0 * (x[1] - y0) / L_;
     };
     auto& w = F.particles;
     for (Index i = 0; i < w.size(); ++i) {
       const Real p = std::max(0.0, rho_w * g * (head(w.x[i]) - w.x[i][1]));
       w.rho[i] = F.porosity[static_cast<std::size_t>(i)] * F.water.density(p);
+      w.v[i] = steady_velocity(w.x[i], r.k, r.h0, F.porosity[static_cast<std::size_t>(i)]);
     }
     const Real n = S.seepage.porosity;
-    const Real i0 = (up0_ - tail0_) / L_;
+    const Real i0 = r.h0 / L_;
     const Real gamma_eff = (S.rho0 - (1.0 - n) * rho_w) * g + i0 * rho_w * g;  // gamma' + i gamma_w
     const auto& dp = std::get<DruckerPrager>(S.material).params();
     const Real K0 = dp.nu / (1.0 - dp.nu);
@@ -202,7 +262,8 @@ class FallingHead final : public Case {
     auto scene = io::build_scene<Dim>(*config_, dx_);
     auto& sim = *scene.sim;
     sim.soils()[0].seepage.permeability = r.k;
-    initial_state(sim);
+    lower_standpipe(sim, tail0_ + r.h0);
+    initial_state(sim, r);
     sim.initialise();
     const auto& w = sim.fluids()[0].particles;
     const auto& s = sim.soils()[0].particles;
@@ -229,8 +290,8 @@ class FallingHead final : public Case {
                    }});
     run_until<Dim>(sim, end_, obs, [&](const ProgressInfo& pi) {
       ctx.progress((static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(runs_.size()),
-                   fmt::format("k = {} cm/s, dx = {} m: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s", r.k * 100,
-                               dx_, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
+                   fmt::format("k = {} cm/s, h0 = {} m, dx = {} m: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s",
+                               r.k * 100, r.h0, dx_, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
     });
     Real m1 = 0;
     for (Index i = 0; i < w.size(); ++i) m1 += w.mass[i];
@@ -247,7 +308,9 @@ class FallingHead final : public Case {
   }
 
   void evaluate_run(Run& r) const {
-    std::vector<Real> is, qs, ts, lnh;
+    std::vector<Real> ts, lnh;
+    auto& is = r.is;
+    auto& qs = r.qs;
     Real sum_k = 0;
     for (const auto& smp : r.series) {
       if (smp.t < skip_ - 1e-12) continue;
@@ -262,9 +325,6 @@ class FallingHead final : public Case {
       r.q_max = std::max(r.q_max, std::abs(smp.q));
     }
     r.mean_k = sum_k / static_cast<Real>(is.size());
-    const Line qi = fit_line(is, qs);
-    r.slope = qi.slope;
-    r.intercept = qi.intercept;
     r.decay = fit_line(ts, lnh).slope;
     const auto& a = r.series.front();
     const auto& b = r.series.back();
@@ -274,8 +334,8 @@ class FallingHead final : public Case {
 
   void write(const Run& r, const RunContext& ctx, std::size_t k, const Simulation<Dim>& sim) const {
     std::ofstream csv(ctx.out_dir / fmt::format("series_{}.csv", k));
-    csv << fmt::format("# falling head, k = {} m/s, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k, dx_, L_, Ws_,
-                       Wt_)
+    csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k,
+                       r.h0, dx_, L_, Ws_, Wt_)
         << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity\n";
     for (const auto& smp : r.series) {
       const Real h = smp.level_up - smp.level_tail;

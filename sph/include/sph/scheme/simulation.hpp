@@ -37,6 +37,7 @@
 #include <sph/neighbors/neighbor_list.hpp>
 #include <sph/physics/artificial_stress.hpp>
 #include <sph/physics/artificial_viscosity.hpp>
+#include <sph/physics/density_diffusion.hpp>
 #include <sph/physics/seepage.hpp>
 
 #include <stdexcept>
@@ -61,6 +62,7 @@ struct FluidSet {
   Real alpha = 0.0;  ///< artificial viscosity alpha (Monaghan 1992)
   Real beta = 0.0;   ///< artificial viscosity beta
   Real xsph = 0.0;   ///< XSPH epsilon in [0, 1]
+  Real delta = 0.0;  ///< density diffusion coefficient (delta-SPH, physics/density_diffusion.hpp); 0 = off
   // Scratch of the current step (not state; refilled every step):
   std::vector<Real> porosity{};    ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
   std::vector<Real> drag_scale{};  ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
