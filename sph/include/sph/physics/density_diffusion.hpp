@@ -24,6 +24,8 @@
 /// pressure field (hydrostatic or steady seepage) has no Laplacian: in the interior the term vanishes. It acts on
 /// the particle-scale pressure noise of weakly compressible SPH, damping a wavelength of 2 dx at a rate of about
 /// delta h c0 (pi / dx)^2. delta = 0.1 is the usual value; 0 switches it off (bit-identical to no term).
+/// As a diffusion with coefficient delta h c0 its explicit limit is about h^2 / (2 d delta h c0) = h / (4 delta c0)
+/// in 2-D: within the CFL limit 0.25 h / c0 for delta <= 1, the range the case file accepts.
 /// Only pairs of one fluid set diffuse (two sets may hold fluids of different densities); walls take no part.
 #include <sph/core/types.hpp>
 
