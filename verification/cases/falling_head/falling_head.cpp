@@ -164,7 +164,7 @@ class FallingHead final : public Case {
     for (Index i = 0; i < w.size(); ++i) {
       if (w.x[i][0] < sample_[2] && w.x[i][1] > level) continue;
       const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
-      kept.id[static_cast<std::size_t>(j)] = j;
+      kept.id[static_cast<std::size_t>(j)] = w.id[i];  // the original index, as error messages name it
       porosity.push_back(F.porosity[static_cast<std::size_t>(i)]);
     }
     F.particles = std::move(kept);
