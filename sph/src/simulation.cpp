@@ -155,12 +155,10 @@ template <int Dim>
 void Simulation<Dim>::fluid_pressure() {
   for (auto& f : fluids_) {
     auto& p = f.particles;
-    if (coupled_ && f.porosity.size() == static_cast<std::size_t>(p.size()))
-      for_each_particle(p.size(), [&](Index i) {
-        p.pressure[i] = f.water.pressure(p.rho[i] / f.porosity[static_cast<std::size_t>(i)]);
-      });
-    else
+    if (f.porosity.empty())
       for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i]); });
+    else
+      for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i] / f.porosity_of(i)); });
   }
 }
 
@@ -324,7 +322,7 @@ void Simulation<Dim>::fluid_forces() {
             Vec<Dim> acc = gravity_;
             const Vec<Dim>& xi = p.x[i];
             const Vec<Dim>& vi = p.v[i];
-            const Real ni = coupled_ ? F.porosity[static_cast<std::size_t>(i)] : 1.0;
+            const Real ni = F.porosity_of(i);
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& S = fluids_[s];
               const auto& q = S.particles;
@@ -379,14 +377,12 @@ void Simulation<Dim>::fluid_continuity() {
           auto& p = F.particles;
           const bool xsph = F.xsph > 0.0;
           const DensityDiffusion diffusion{F.delta, h_, F.water.c0()};
-          const bool porous = coupled_ && F.porosity.size() == static_cast<std::size_t>(p.size());
-          auto n_at = [&](Index j) { return porous ? F.porosity[static_cast<std::size_t>(j)] : 1.0; };
           for_each_particle(p.size(), [&](Index i) {
             Real drho = 0.0;
             Vec<Dim> dvx = Vec<Dim>::Zero();
             const Vec<Dim>& xi = p.x[i];
             const Vec<Dim>& vi = p.v[i];
-            const Real ni = n_at(i), rho_true_i = p.rho[i] / ni;
+            const Real ni = F.porosity_of(i), rho_true_i = p.rho[i] / ni;
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& q = fluids_[s].particles;
               const auto& nl = ff_[a][s];
@@ -400,7 +396,7 @@ void Simulation<Dim>::fluid_continuity() {
                 // tried in the falling-head case and let the free water of its chamber go unstable.
                 drho += q.mass[j] * F_ij * vij.dot(xij);
                 if (diffuse) {
-                  const Real nj = n_at(j);
+                  const Real nj = F.porosity_of(j);
                   drho += diffusion.pair(p.pressure[i], q.pressure[j], 0.5 * (rho_true_i + q.rho[j] / nj), ni + nj,
                                          -gravity_.dot(xij), F_ij, q.mass[j] / q.rho[j]);
                 }
@@ -450,7 +446,7 @@ void Simulation<Dim>::boundary_forces() {
               const Real mu_i = F.water.nu() * F.water.rho0();
               const auto& nl = bf_[b][s];
               for_each_neighbor(nl, j, [&](Index i) {
-                const Real ni = coupled_ ? F.porosity[static_cast<std::size_t>(i)] : 1.0;
+                const Real ni = F.porosity_of(i);
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                                  p.pressure[i], w.pressure[j],

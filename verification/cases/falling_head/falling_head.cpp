@@ -244,7 +244,7 @@ class FallingHead final : public Case {
     int nw = 0, ns = 0;
     for (Index i = 0; i < w.size(); ++i)
       if (in_middle(w.x[i])) {
-        const Real n = F.porosity.empty() ? 1.0 : F.porosity[static_cast<std::size_t>(i)];
+        const Real n = F.porosity_of(i);
         nv += n * w.v[i][1];
         nsum += n;
         ++nw;

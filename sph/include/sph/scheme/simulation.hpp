@@ -67,6 +67,9 @@ struct FluidSet {
   std::vector<Real> porosity{};    ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
   std::vector<Real> drag_scale{};  ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
   std::vector<Vec<Dim>> drag{};    ///< acceleration from the soil's drag [m/s^2]
+
+  /// n_a of particle i: 1 unless a coupled soil has filled `porosity`.
+  Real porosity_of(Index i) const { return porosity.empty() ? 1.0 : porosity[static_cast<std::size_t>(i)]; }
 };
 
 /// A solid (soil) set: stress from a constitutive model (Drucker-Prager or linear elastic), updated from
