@@ -1,7 +1,11 @@
-// One full time step of the weakly compressible water model (dam-break setting: a water block in a
-// no-slip tank, cubic spline, h/dx = 1.2, double precision), for N = 1e4, 1e5, 1e6 water particles on
-// 1 and 2 threads. items_per_second = particle-steps per second (water particles; the wall particles,
-// a few percent, are extra work). Arguments: N, threads.
+// One full time step of each model, for N = 1e4, 1e5, 1e6 particles on 1 and 2 threads (cubic spline,
+// h/dx = 1.2, double precision). items_per_second = particle-steps per second of the moving sets (the wall
+// particles, a few percent, are extra work). Arguments: N, threads.
+//  - BM_WaterStep: weakly compressible water, dam-break setting (a water block 2:1 in a no-slip tank);
+//  - BM_SoilStep: Drucker-Prager soil, column-collapse setting (a soil block 2:1 on a no-slip base, the
+//    paper's phi = 19.8 deg, E = 0.84 MPa; it collapses under gravity);
+//  - BM_CoupledStep: soil-water mixture, falling-head setting (a saturated soil block, k = 1 cm/s, n = 0.4,
+//    under a water layer of a third of its height, in a tank): N counts soil and water particles together.
 #include <sph/io/case_file.hpp>
 #include <sph/io/scene.hpp>
 
@@ -73,28 +77,164 @@ pad = [0, 0, 3, 0]
 normal = [-1.0, 0.0]
 )",
                                        fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 3 * H),
-                                       fmt::arg("c0", 10 * std::sqrt(2 * 9.81 * H)), fmt::arg("H", H),
-                                       fmt::arg("a", a), fmt::arg("L", L), fmt::arg("Hw", 1.5 * H));
+                                       fmt::arg("c0", 10 * std::sqrt(2 * 9.81 * H)), fmt::arg("H", H), fmt::arg("a", a),
+                                       fmt::arg("L", L), fmt::arg("Hw", 1.5 * H));
   auto config = sph::io::Config::parse(text, "bench_dam_break.toml");
   auto scene = sph::io::build_scene<2>(config, dx);
   scene.sim->initialise();
   return std::move(scene.sim);
 }
 
-void BM_WaterStep(benchmark::State& state) {
-#ifdef _OPENMP
-  omp_set_num_threads(static_cast<int>(state.range(1)));
-#endif
-  auto sim = dam_break(state.range(0));
-  for (int k = 0; k < 3; ++k) sim->step();  // warm up: the column starts to move
-  const auto n = sim->fluids()[0].particles.size();
-  for (auto _ : state) sim->step();
+/// A soil block of about n particles (width:height 2:1, dx = 1 mm) on a no-slip base with free-slip side walls,
+/// optionally saturated (pore water at every soil particle, a water layer above, a free-slip tank) for the
+/// coupled step. Returns the initialised simulation.
+std::unique_ptr<sph::Simulation<2>> soil_block(std::int64_t n, bool saturated) {
+  const double dx = 1e-3;
+  // Saturated: n = soil + pore water + water layer = N_soil (2 + 1/3).
+  const double n_soil = saturated ? static_cast<double>(n) / (2.0 + 1.0 / 3.0) : static_cast<double>(n);
+  const auto ny = static_cast<int>(std::lround(std::sqrt(n_soil / 2.0)));
+  const double H = ny * dx, L = 2 * H, Hw = H / 3.0;
+  std::string text =
+      fmt::format(R"(
+dimension = 2
+gravity = [0.0, -9.81]
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [{lo}, {lo}]
+hi = [{Lx}, {Ly}]
+periodic = [false, false]
+[time]
+dt = {dt}
+adaptive = false
+end = 1.0
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[soil]]
+name = "soil"
+rho0 = {rho_s}
+alpha = 0.1
+beta = 0.1
+xsph = 0.0
+damping = 0.0
+initial_stress = [0.0, 0.0, 0.0]
+[soil.material]
+model = "drucker_prager"
+E = {E}
+nu = 0.3
+phi = 19.8
+c = 0.0
+psi = 0.0
+fit = "plane_strain_associated"
+[[soil.block]]
+box = [0.0, 0.0, {L}, {H}]
+[[boundary]]
+name = "base"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, {L}, 0.0]
+pad = [3, 3, 3, 0]
+normal = [0.0, 1.0]
+[[boundary]]
+name = "sides"
+condition = "free_slip"
+velocity = [0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, {Ht}]
+pad = [3, 0, 0, 0]
+normal = [1.0, 0.0]
+[[boundary.wall]]
+box = [{L}, 0.0, {L}, {Ht}]
+pad = [0, 0, 3, 0]
+normal = [-1.0, 0.0]
+)",
+                  fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 2 * H), fmt::arg("L", L),
+                  fmt::arg("H", H), fmt::arg("Ht", 1.5 * H), fmt::arg("rho_s", saturated ? 1608.0 : 2650.0),
+                  fmt::arg("E", saturated ? 3e6 : 0.84e6), fmt::arg("dt", saturated ? 5e-6 : 1e-5));
+  if (saturated)
+    text += fmt::format(R"(
+[soil.seepage]
+porosity = 0.4
+permeability = 0.01
+[[fluid]]
+name = "water"
+rho0 = 1000.0
+c0 = 35.0
+eos = "tait"
+nu = 0.0
+alpha = 0.01
+beta = 0.01
+xsph = 0.001
+delta = 0.1
+hydrostatic_level = {top}
+[[fluid.block]]
+box = [0.0, 0.0, {L}, {top}]
+)",
+                        fmt::arg("L", L), fmt::arg("top", H + Hw));
+  auto config = sph::io::Config::parse(text, saturated ? "bench_coupled.toml" : "bench_soil.toml");
+  auto scene = sph::io::build_scene<2>(config, dx);
+  scene.sim->initialise();
+  return std::move(scene.sim);
+}
+
+/// Times sim->step(); items = the fluid and soil particles (the moving sets).
+void time_steps(benchmark::State& state, sph::Simulation<2>& sim) {
+  for (int k = 0; k < 3; ++k) sim.step();  // warm up: the sets start to move
+  sph::Index n = 0, walls = 0;
+  for (const auto& f : sim.fluids()) n += f.particles.size();
+  for (const auto& f : sim.soils()) n += f.particles.size();
+  for (const auto& b : sim.boundaries()) walls += b.particles.size();
+  for (auto _ : state) sim.step();
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["particles"] = static_cast<double>(n);
-  state.counters["walls"] = static_cast<double>(sim->boundaries()[0].particles.size());
+  state.counters["walls"] = static_cast<double>(walls);
+}
+
+void set_threads(benchmark::State& state) {
+#ifdef _OPENMP
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+#else
+  (void)state;
+#endif
+}
+
+void BM_WaterStep(benchmark::State& state) {
+  set_threads(state);
+  time_steps(state, *dam_break(state.range(0)));
+}
+
+void BM_SoilStep(benchmark::State& state) {
+  set_threads(state);
+  time_steps(state, *soil_block(state.range(0), false));
+}
+
+void BM_CoupledStep(benchmark::State& state) {
+  set_threads(state);
+  time_steps(state, *soil_block(state.range(0), true));
 }
 
 BENCHMARK(BM_WaterStep)
+    ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+BENCHMARK(BM_SoilStep)
+    ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+BENCHMARK(BM_CoupledStep)
     ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
     ->ArgNames({"N", "threads"})
     ->Unit(benchmark::kMillisecond)

@@ -1,8 +1,11 @@
 #include <sph/neighbors/cell_list.hpp>
 #include <sph/scheme/for_each_pair.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -11,7 +14,7 @@ namespace sph {
 
 template <int Dim>
 CellList<Dim>::CellList(const Domain<Dim>& domain, Real radius, const std::vector<Vec<Dim>>& positions)
-    : domain_(domain), radius_(radius), positions_(&positions) {
+    : domain_(domain), radius_(radius), any_periodic_(domain.any_periodic()) {
   if (!(radius > 0.0)) throw std::invalid_argument("CellList: search radius must be > 0");
   Index total = 1;
   for (int d = 0; d < Dim; ++d) {
@@ -36,24 +39,35 @@ CellList<Dim>::CellList(const Domain<Dim>& domain, Real radius, const std::vecto
     cell_width_[d] = L / static_cast<Real>(ncell_[d]);
     total *= ncell_[d];
   }
+  cell_start_.assign(static_cast<std::size_t>(total) + 1, 0);
+  rebin(positions);
+}
 
+template <int Dim>
+void CellList<Dim>::rebin(const std::vector<Vec<Dim>>& positions) {
   // Counting sort of the source points by cell: O(N), stable, so the cell order is deterministic.
   const auto n = positions.size();
-  std::vector<Index> cell(n);
-  cell_start_.assign(static_cast<std::size_t>(total) + 1, 0);
+  const auto total = cell_start_.size() - 1;
+  cell_.resize(n);
+  std::fill(cell_start_.begin(), cell_start_.end(), 0);
   for (std::size_t j = 0; j < n; ++j) {
-    cell[j] = cell_of(positions[j]);
-    ++cell_start_[static_cast<std::size_t>(cell[j]) + 1];
+    cell_[j] = cell_of(positions[j]);
+    ++cell_start_[static_cast<std::size_t>(cell_[j]) + 1];
   }
-  for (std::size_t c = 0; c < static_cast<std::size_t>(total); ++c) cell_start_[c + 1] += cell_start_[c];
-  std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   sorted_x_.resize(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const auto slot = static_cast<std::size_t>(fill[static_cast<std::size_t>(cell[j])]++);
+  // Fill each cell from its end backwards (the scan over j descending keeps the order stable), using
+  // cell_start_[c + 1] as the cursor: afterwards it has moved down to the start of cell c, i.e. cell_start_ is
+  // shifted by one and is put back below.
+  for (std::size_t j = n; j-- > 0;) {
+    const auto slot = static_cast<std::size_t>(--cell_start_[static_cast<std::size_t>(cell_[j]) + 1]);
     sorted_[slot] = static_cast<Index>(j);
     sorted_x_[slot] = positions[j];
   }
+  // Now cell_start_[c + 1] is the start of cell c; shift back so that cell_start_[c] is.
+  for (std::size_t c = 0; c < total; ++c) cell_start_[c] = cell_start_[c + 1];
+  cell_start_[total] = static_cast<Index>(n);
 }
 
 template <int Dim>
@@ -92,8 +106,10 @@ int stencil(const std::array<Index, Dim>& c, const std::array<Index, Dim>& n, co
     bool inside = true;
     for (int d = Dim - 1; d >= 0; --d) {
       Index k = c[d] + off[d];
-      if (periodic[d]) k = (k % n[d] + n[d]) % n[d];
-      else if (k < 0 || k >= n[d]) inside = false;
+      if (periodic[d])
+        k = (k % n[d] + n[d]) % n[d];
+      else if (k < 0 || k >= n[d])
+        inside = false;
       id = id * n[d] + k;
     }
     if (inside && std::find(out.begin(), out.begin() + count, id) == out.begin() + count) out[count++] = id;
@@ -108,45 +124,94 @@ int stencil(const std::array<Index, Dim>& c, const std::array<Index, Dim>& n, co
 
 }  // namespace
 
+/// Calls `emit(k)` for every binned point k (index into the cell order) within the radius of xi, in ascending
+/// cell order and, within a cell, in binning order. An interior cell (one cell away from every end of every
+/// axis) has all 3^Dim neighbour cells without wrapping, and the three cells along axis 0 are consecutive in
+/// the cell order: they are scanned as one run (the same points in the same order as cell by cell).
 template <int Dim>
-NeighborList CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries) const {
-  const auto nq = static_cast<Index>(queries.size());
+template <class Emit>
+void CellList<Dim>::scan(const Vec<Dim>& xi, Emit&& emit) const {
   const Real r2 = radius_ * radius_;
-  std::vector<Index> offsets(static_cast<std::size_t>(nq) + 1, 0);
-
-  bool any_periodic = false;
-  for (int d = 0; d < Dim; ++d) any_periodic = any_periodic || domain_.periodic[d];
-
-  // Visit every candidate of query i; `emit(slot_j)` is called for each one within the radius.
-  auto scan = [&](Index i, auto&& emit) {
-    const Vec<Dim>& xi = queries[static_cast<std::size_t>(i)];
-    std::array<Index, 27> cells{};
-    const int nc = stencil<Dim>(cell_coords(xi), ncell_, domain_.periodic, cells);
-    for (int s = 0; s < nc; ++s) {
-      const auto c = static_cast<std::size_t>(cells[static_cast<std::size_t>(s)]);
-      for (Index k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const Vec<Dim>& xj = sorted_x_[static_cast<std::size_t>(k)];
-        const Real d2 = any_periodic ? domain_.displacement(xi, xj).squaredNorm() : (xi - xj).squaredNorm();
-        if (d2 < r2) emit(k);
-      }
+  auto run = [&](Index k0, Index k1) {
+    for (Index k = k0; k < k1; ++k) {
+      const Vec<Dim>& xj = sorted_x_[static_cast<std::size_t>(k)];
+      const Real d2 = any_periodic_ ? domain_.displacement(xi, xj).squaredNorm() : (xi - xj).squaredNorm();
+      if (d2 < r2) emit(k);
     }
   };
+  const auto c = cell_coords(xi);
+  bool interior = true;
+  for (int d = 0; d < Dim; ++d) interior = interior && c[d] >= 1 && c[d] + 2 <= ncell_[d];
+  const Index* start = cell_start_.data();
+  if (interior) {
+    Index id = 0;
+    for (int d = Dim - 1; d >= 0; --d) id = id * ncell_[d] + c[d];
+    if constexpr (Dim == 1) {
+      run(start[id - 1], start[id + 2]);
+    } else if constexpr (Dim == 2) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        const Index row = id + dy * ncell_[0];
+        run(start[row - 1], start[row + 2]);
+      }
+    } else {
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const Index row = id + (dz * ncell_[1] + dy) * ncell_[0];
+          run(start[row - 1], start[row + 2]);
+        }
+    }
+    return;
+  }
+  std::array<Index, 27> cells{};
+  const int nc = stencil<Dim>(c, ncell_, domain_.periodic, cells);
+  for (int s = 0; s < nc; ++s) {
+    const auto cell = static_cast<std::size_t>(cells[static_cast<std::size_t>(s)]);
+    run(start[cell], start[cell + 1]);
+  }
+}
 
-  // Pass 1: count; pass 2: fill. Each row is written by one thread only: identical for any thread count.
-#pragma omp parallel for schedule(static) if (nq >= parallel_threshold)
-  for (Index i = 0; i < nq; ++i) {
-    Index count = 0;
-    scan(i, [&](Index) { ++count; });
-    offsets[static_cast<std::size_t>(i) + 1] = count;
+template <int Dim>
+NeighborList CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries) const {
+  NeighborList out;
+  build_neighbors(queries, out);
+  return out;
+}
+
+template <int Dim>
+void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, NeighborList& out) const {
+  const auto nq = static_cast<Index>(queries.size());
+  auto& offsets = out.mutable_offsets();
+  auto& ids = out.mutable_ids();
+  offsets.resize(static_cast<std::size_t>(nq) + 1);
+  offsets[0] = 0;
+  // One pass: every thread scans a contiguous block of queries into its own buffer (kept between calls), then
+  // the blocks are copied into place in block order. Row i is the same for any number of threads.
+  const int nt = nq >= parallel_threshold ? omp_get_max_threads() : 1;
+  std::vector<Index> block_start(static_cast<std::size_t>(nt) + 1, 0);
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();  // team < nt inside another region
+    const auto i0 = static_cast<Index>(static_cast<std::int64_t>(nq) * t / team);
+    const auto i1 = static_cast<Index>(static_cast<std::int64_t>(nq) * (t + 1) / team);
+    static thread_local std::vector<Index> buffer;
+    buffer.clear();
+    for (Index i = i0; i < i1; ++i) {
+      scan(queries[static_cast<std::size_t>(i)],
+           [&](Index k) { buffer.push_back(sorted_[static_cast<std::size_t>(k)]); });
+      offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(buffer.size());  // block-local for now
+    }
+    block_start[static_cast<std::size_t>(t) + 1] = static_cast<Index>(buffer.size());
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int b = 0; b < team; ++b)
+        block_start[static_cast<std::size_t>(b) + 1] += block_start[static_cast<std::size_t>(b)];
+      ids.resize(static_cast<std::size_t>(block_start[static_cast<std::size_t>(team)]));
+    }  // implicit barrier
+    const Index base = block_start[static_cast<std::size_t>(t)];
+    for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;
+    std::copy(buffer.begin(), buffer.end(), ids.begin() + base);
   }
-  for (Index i = 0; i < nq; ++i) offsets[static_cast<std::size_t>(i) + 1] += offsets[static_cast<std::size_t>(i)];
-  std::vector<Index> ids(static_cast<std::size_t>(offsets.back()));
-#pragma omp parallel for schedule(static) if (nq >= parallel_threshold)
-  for (Index i = 0; i < nq; ++i) {
-    Index at = offsets[static_cast<std::size_t>(i)];
-    scan(i, [&](Index k) { ids[static_cast<std::size_t>(at++)] = sorted_[static_cast<std::size_t>(k)]; });
-  }
-  return NeighborList(std::move(offsets), std::move(ids));
 }
 
 template class CellList<1>;

@@ -165,38 +165,44 @@ void Simulation<Dim>::fluid_pressure() {
 template <int Dim>
 void Simulation<Dim>::build_neighbors() {
   const Real radius = support_radius(kernel_);
-  auto cells_of = [&](const auto& sets) {
-    std::vector<CellList<Dim>> cells;
-    cells.reserve(sets.size());
-    for (const auto& set : sets) cells.emplace_back(domain_, radius, set.particles.x);
-    return cells;
+  // The cell lists and neighbour lists are members: rebinning and refilling them reuses their storage.
+  auto bin = [&](const auto& sets, std::vector<CellList<Dim>>& cells) {
+    if (cells.size() != sets.size()) {
+      cells.clear();
+      for (const auto& set : sets) cells.emplace_back(domain_, radius, set.particles.x);
+    } else
+      for (std::size_t s = 0; s < sets.size(); ++s) cells[s].rebin(sets[s].particles.x);
   };
-  // lists[a][s]: neighbours in source set s of every particle of destination set a.
-  auto lists = [](const auto& dest, const std::vector<CellList<Dim>>& source_cells) {
-    std::vector<std::vector<NeighborList>> out(dest.size(), std::vector<NeighborList>(source_cells.size()));
-    for (std::size_t a = 0; a < dest.size(); ++a)
-      for (std::size_t s = 0; s < source_cells.size(); ++s)
-        out[a][s] = source_cells[s].build_neighbors(dest[a].particles.x);
-    return out;
-  };
-  const auto fluid_cells = cells_of(fluids_), soil_cells = cells_of(soils_), boundary_cells = cells_of(boundaries_);
-  ff_ = lists(fluids_, fluid_cells);
-  fb_ = lists(fluids_, boundary_cells);
-  bf_ = lists(boundaries_, fluid_cells);
-  for (std::size_t b = 0; b < boundaries_.size(); ++b) {  // water does not see a permeable boundary
-    if (!boundaries_[b].permeable) continue;
-    const auto empty = [](Index n) { return NeighborList(std::vector<Index>(static_cast<std::size_t>(n) + 1, 0), {}); };
-    for (std::size_t a = 0; a < fluids_.size(); ++a) {
-      fb_[a][b] = empty(fluids_[a].particles.size());
-      bf_[b][a] = empty(boundaries_[b].particles.size());
+  // lists[a][s]: neighbours in source set s of every particle of destination set a; a pair of sets for which
+  // `skip(a, s)` holds gets empty rows.
+  auto lists = [](const auto& dest, const std::vector<CellList<Dim>>& source_cells,
+                  std::vector<std::vector<NeighborList>>& out, auto&& skip) {
+    out.resize(dest.size());
+    for (std::size_t a = 0; a < dest.size(); ++a) {
+      out[a].resize(source_cells.size());
+      for (std::size_t s = 0; s < source_cells.size(); ++s) {
+        if (skip(a, s)) {
+          out[a][s].mutable_offsets().assign(static_cast<std::size_t>(dest[a].particles.size()) + 1, 0);
+          out[a][s].mutable_ids().clear();
+        } else
+          source_cells[s].build_neighbors(dest[a].particles.x, out[a][s]);
+      }
     }
-  }
-  ss_ = lists(soils_, soil_cells);
-  sb_ = lists(soils_, boundary_cells);
-  bs_ = lists(boundaries_, soil_cells);
+  };
+  const auto none = [](std::size_t, std::size_t) { return false; };
+  bin(fluids_, fluid_cells_);
+  bin(soils_, soil_cells_);
+  bin(boundaries_, boundary_cells_);
+  // Water does not see a permeable boundary, nor a permeable boundary the water.
+  lists(fluids_, fluid_cells_, ff_, none);
+  lists(fluids_, boundary_cells_, fb_, [&](std::size_t, std::size_t b) { return boundaries_[b].permeable; });
+  lists(boundaries_, fluid_cells_, bf_, [&](std::size_t b, std::size_t) { return boundaries_[b].permeable; });
+  lists(soils_, soil_cells_, ss_, none);
+  lists(soils_, boundary_cells_, sb_, none);
+  lists(boundaries_, soil_cells_, bs_, none);
   if (coupled_) {
-    fs_ = lists(fluids_, soil_cells);
-    sf_ = lists(soils_, fluid_cells);
+    lists(fluids_, soil_cells_, fs_, none);
+    lists(soils_, fluid_cells_, sf_, none);
   }
 }
 
@@ -713,6 +719,15 @@ Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
 template <int Dim>
 void Simulation<Dim>::soil_rates() {
   const Real dt = dt_;
+  // The volumes m_j / rho_j of the velocity gradient, once per particle instead of once per pair (the same
+  // division, so the same numbers).
+  soil_volume_.resize(soils_.size());
+  for (std::size_t s = 0; s < soils_.size(); ++s) {
+    const auto& q = soils_[s].particles;
+    auto& V = soil_volume_[s];
+    V.resize(static_cast<std::size_t>(q.size()));
+    for_each_particle(q.size(), [&](Index j) { V[static_cast<std::size_t>(j)] = q.mass[j] / q.rho[j]; });
+  }
   std::visit(
       [&](const auto& W) {
         for (std::size_t a = 0; a < soils_.size(); ++a) {
@@ -727,6 +742,7 @@ void Simulation<Dim>::soil_rates() {
             const Vec<Dim>& vi = p.v[i];
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& q = soils_[s].particles;
+              const Real* V = soil_volume_[s].data();
               const auto& nl = ss_[a][s];
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
@@ -734,7 +750,7 @@ void Simulation<Dim>::soil_rates() {
                 const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
                 const Vec<Dim> vij = vi - q.v[j];
                 drho += q.mass[j] * vij.dot(gradW);
-                L -= (q.mass[j] / q.rho[j]) * vij * gradW.transpose();
+                L -= V[j] * vij * gradW.transpose();
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
               });
             }
@@ -809,12 +825,7 @@ void Simulation<Dim>::validate_state() const {
 template <int Dim>
 void Simulation<Dim>::step() {
   if (!initialised_) throw std::logic_error("Simulation::step called before initialise()");
-  backup_.fluids = fluids_;
-  backup_.soils = soils_;
-  backup_.boundaries = boundaries_;
-  backup_.time = time_;
-  backup_.dt = dt_;
-  backup_.step = step_;
+  save_backup();
 
   if (time_control_.adaptive)
     dt_ = std::min(time_control_.dt, stable_dt().dt);
@@ -872,11 +883,66 @@ void Simulation<Dim>::step() {
   validate_state();
 }
 
+namespace {
+
+enum class Kept { fluid, soil, boundary };
+
+/// Copies the kept fields of `p` into `b` (`save`) or back (`!save`); copy-assignment reuses the storage.
+template <int Dim, class Backup>
+void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
+  auto move = [save](auto& field, auto& kept) {
+    if (save)
+      kept = field;
+    else
+      field = kept;
+  };
+  move(p.x, b.x);
+  move(p.rho, b.rho);
+  move(p.pressure, b.pressure);
+  if (kind == Kept::boundary) {  // what the walls showed the fluid and the soil
+    move(p.vbc, b.vbc);
+    move(p.stress, b.stress);
+    return;
+  }
+  move(p.v, b.v);
+  if (kind == Kept::soil) {
+    move(p.stress, b.stress);
+    move(p.plastic_strain, b.plastic_strain);
+  }
+  if (!save) {  // the failed step's rates may be non-finite; the next step recomputes them
+    std::fill(p.dvdt.begin(), p.dvdt.end(), Vec<Dim>::Zero());
+    std::fill(p.drhodt.begin(), p.drhodt.end(), 0.0);
+    std::fill(p.vxsph.begin(), p.vxsph.end(), Vec<Dim>::Zero());
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+void Simulation<Dim>::save_backup() {
+  backup_.fluids.resize(fluids_.size());
+  backup_.soils.resize(soils_.size());
+  backup_.boundaries.resize(boundaries_.size());
+  for (std::size_t k = 0; k < fluids_.size(); ++k) transfer(fluids_[k].particles, backup_.fluids[k], Kept::fluid, true);
+  for (std::size_t k = 0; k < soils_.size(); ++k) transfer(soils_[k].particles, backup_.soils[k], Kept::soil, true);
+  for (std::size_t k = 0; k < boundaries_.size(); ++k) {
+    transfer(boundaries_[k].particles, backup_.boundaries[k], Kept::boundary, true);
+    backup_.boundaries[k].force = boundaries_[k].force;
+  }
+  backup_.time = time_;
+  backup_.dt = dt_;
+  backup_.step = step_;
+}
+
 template <int Dim>
 void Simulation<Dim>::restore_last_good() {
-  fluids_ = backup_.fluids;
-  soils_ = backup_.soils;
-  boundaries_ = backup_.boundaries;
+  for (std::size_t k = 0; k < fluids_.size(); ++k)
+    transfer(fluids_[k].particles, backup_.fluids[k], Kept::fluid, false);
+  for (std::size_t k = 0; k < soils_.size(); ++k) transfer(soils_[k].particles, backup_.soils[k], Kept::soil, false);
+  for (std::size_t k = 0; k < boundaries_.size(); ++k) {
+    transfer(boundaries_[k].particles, backup_.boundaries[k], Kept::boundary, false);
+    boundaries_[k].force = backup_.boundaries[k].force;
+  }
   time_ = backup_.time;
   dt_ = backup_.dt;
   step_ = backup_.step;

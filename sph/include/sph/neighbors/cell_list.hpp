@@ -23,8 +23,13 @@ class CellList {
   /// detecting particles that leave the domain is the integrator's job.
   CellList(const Domain<Dim>& domain, Real radius, const std::vector<Vec<Dim>>& positions);
 
+  /// Bin a new set of positions (same domain and radius), reusing the storage: the per-step call.
+  void rebin(const std::vector<Vec<Dim>>& positions);
+
   /// Neighbours among the binned points of every query point (r < radius, minimum image).
   NeighborList build_neighbors(const std::vector<Vec<Dim>>& queries) const;
+  /// The same into `out`, reusing its storage (no allocation once the lists have reached their size).
+  void build_neighbors(const std::vector<Vec<Dim>>& queries, NeighborList& out) const;
 
   Real radius() const { return radius_; }
   const std::array<Index, Dim>& cells_per_axis() const { return ncell_; }
@@ -37,15 +42,18 @@ class CellList {
 
  private:
   std::array<Index, Dim> cell_coords(const Vec<Dim>& x) const;
+  template <class Emit>
+  void scan(const Vec<Dim>& xi, Emit&& emit) const;
 
   Domain<Dim> domain_;
   Real radius_;
   Vec<Dim> cell_width_;
   std::array<Index, Dim> ncell_{};
-  const std::vector<Vec<Dim>>* positions_;
-  std::vector<Index> cell_start_;  ///< size num_cells + 1
-  std::vector<Index> sorted_;      ///< source ids sorted by cell
-  std::vector<Vec<Dim>> sorted_x_; ///< source positions in cell order (contiguous scan)
+  bool any_periodic_ = false;
+  std::vector<Index> cell_start_;   ///< size num_cells + 1
+  std::vector<Index> cell_;         ///< cell of each source point (scratch of the binning)
+  std::vector<Index> sorted_;       ///< source ids sorted by cell
+  std::vector<Vec<Dim>> sorted_x_;  ///< source positions in cell order (contiguous scan)
 };
 
 /// Convenience: neighbours of `queries` among `sources` within `radius`.

@@ -33,6 +33,7 @@
 #include <sph/kernels/kernel.hpp>
 #include <sph/materials/material_point.hpp>
 #include <sph/materials/water.hpp>
+#include <sph/neighbors/cell_list.hpp>
 #include <sph/neighbors/domain.hpp>
 #include <sph/neighbors/neighbor_list.hpp>
 #include <sph/physics/artificial_stress.hpp>
@@ -212,14 +213,25 @@ class Simulation {
   std::vector<FluidSet<Dim>> fluids_;
   std::vector<BoundarySet<Dim>> boundaries_;
   std::vector<SoilSet<Dim>> soils_;
+  /// The state before the current step, what `restore_last_good` puts back: the fields a step changes and the
+  /// next step starts from (for boundary sets also what they showed the fluid and the recorded force). Rates and
+  /// scratch are not state: every step recomputes them.
+  struct SetBackup {
+    std::vector<Vec<Dim>> x, v, vbc;
+    std::vector<Real> rho, pressure, plastic_strain;
+    std::vector<Tensor3> stress;
+    Vec<Dim> force = Vec<Dim>::Zero();
+  };
   struct Backup {
-    std::vector<FluidSet<Dim>> fluids;
-    std::vector<SoilSet<Dim>> soils;
-    std::vector<BoundarySet<Dim>> boundaries;
+    std::vector<SetBackup> fluids, soils, boundaries;
     Real time = 0.0, dt = 0.0;
     std::int64_t step = 0;
   } backup_;
+  void save_backup();
 
+  std::vector<std::vector<Real>> soil_volume_;  ///< m / rho of each soil particle (scratch of soil_rates)
+  // Cell lists of each set, rebinned every step.
+  std::vector<CellList<Dim>> fluid_cells_, soil_cells_, boundary_cells_;
   // Neighbour lists, rebuilt every step: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
   std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
   // soil s <- soil, soil <- boundary, boundary <- soil.
