@@ -25,6 +25,9 @@ find_package(tomlplusplus 3 REQUIRED)
 
 add_library(sph_warnings INTERFACE)
 target_compile_options(sph_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# No errno from the math library: std::sqrt becomes the bare instruction (IEEE-exact either way, so results are
+# unchanged) and the pair loops lose a branch per pair. Nothing reads errno after a math call.
+target_compile_options(sph_warnings INTERFACE -fno-math-errno)
 if(SPH_NATIVE AND NOT SPH_SANITIZE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
