@@ -49,11 +49,11 @@ void CellList<Dim>::rebin(const std::vector<Vec<Dim>>& positions) {
   const auto n = positions.size();
   const auto total = cell_start_.size() - 1;
   cell_.resize(n);
+  for_each_particle(static_cast<Index>(n), [&](Index j) {
+    cell_[static_cast<std::size_t>(j)] = cell_of(positions[static_cast<std::size_t>(j)]);
+  });
   std::fill(cell_start_.begin(), cell_start_.end(), 0);
-  for (std::size_t j = 0; j < n; ++j) {
-    cell_[j] = cell_of(positions[j]);
-    ++cell_start_[static_cast<std::size_t>(cell_[j]) + 1];
-  }
+  for (std::size_t j = 0; j < n; ++j) ++cell_start_[static_cast<std::size_t>(cell_[j]) + 1];
   for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   sorted_x_.resize(n);

@@ -44,10 +44,9 @@ Index Simulation<Dim>::add_soil(SoilSet<Dim> set) {
 template <int Dim>
 Real Simulation<Dim>::max_speed() const {
   Real vmax = 0.0;
-  for (const auto& f : fluids_)
-    for (const auto& v : f.particles.v) vmax = std::max(vmax, v.norm());
-  for (const auto& f : soils_)
-    for (const auto& v : f.particles.v) vmax = std::max(vmax, v.norm());
+  auto fastest = [](const auto& p) { return max_over_particles(p.size(), [&](Index i) { return p.v[i].norm(); }); };
+  for (const auto& f : fluids_) vmax = std::max(vmax, fastest(f.particles));
+  for (const auto& f : soils_) vmax = std::max(vmax, fastest(f.particles));
   return vmax;
 }
 
@@ -800,7 +799,13 @@ void Simulation<Dim>::validate_state() const {
     throw SimulationError(fmt::format("non-finite {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s",
                                       field, i, p.id[i], p.name(), step_, time_));
   };
+  auto invalid = [&](const ParticleSet<Dim>& p, Index i, bool solid) {
+    return !p.x[i].allFinite() || !p.v[i].allFinite() || !std::isfinite(p.rho[i]) || !(p.rho[i] > 0.0) ||
+           !p.dvdt[i].allFinite() || (solid && !p.stress[i].allFinite()) || !domain_.contains(p.x[i]);
+  };
   auto check = [&](const ParticleSet<Dim>& p, bool solid) {
+    // A parallel test first; only a set with a bad particle is searched in order for the first one to name.
+    if (!any_particle(p.size(), [&](Index i) { return invalid(p, i, solid); })) return;
     for (Index i = 0; i < p.size(); ++i) {
       if (!p.x[i].allFinite()) bad(p, i, "position");
       if (!p.v[i].allFinite()) bad(p, i, "velocity");
@@ -890,11 +895,16 @@ enum class Kept { fluid, soil, boundary };
 /// Copies the kept fields of `p` into `b` (`save`) or back (`!save`); copy-assignment reuses the storage.
 template <int Dim, class Backup>
 void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
-  auto move = [save](auto& field, auto& kept) {
+  auto copy = [](const auto& from, auto& to) {  // a parallel copy (the step's other passes are parallel too)
+    to.resize(from.size());
+    for_each_particle(static_cast<Index>(from.size()),
+                      [&](Index i) { to[static_cast<std::size_t>(i)] = from[static_cast<std::size_t>(i)]; });
+  };
+  auto move = [save, &copy](auto& field, auto& kept) {
     if (save)
-      kept = field;
+      copy(field, kept);
     else
-      field = kept;
+      copy(kept, field);
   };
   move(p.x, b.x);
   move(p.rho, b.rho);

@@ -7,6 +7,8 @@
 /// of threads. Reference for the design: Cabana's neighbor_parallel_for (Slattery et al. 2022, JOSS 7:4115).
 #include <sph/neighbors/neighbor_list.hpp>
 
+#include <algorithm>
+
 namespace sph {
 
 /// Loops over fewer items than this run on one thread: below it the cost of waking the team exceeds the
@@ -47,6 +49,26 @@ template <class Fn>
 void for_each_particle(Index n, Fn&& fn) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (Index i = 0; i < n; ++i) fn(i);
+}
+
+/// The largest `fn(i)` over i in [0, n) (0 for n = 0; fn >= 0), parallel. A maximum does not depend on the order
+/// in which it is taken, so the result is the same on any number of threads. NaN values are ignored (callers that
+/// must see them check the state separately).
+template <class Fn>
+Real max_over_particles(Index n, Fn&& fn) {
+  Real m = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : m) if (n >= parallel_threshold)
+  for (Index i = 0; i < n; ++i) m = std::max(m, fn(i));
+  return m;
+}
+
+/// Whether `pred(i)` holds for some i in [0, n), parallel (all i are tested).
+template <class Pred>
+bool any_particle(Index n, Pred&& pred) {
+  bool found = false;
+#pragma omp parallel for schedule(static) reduction(|| : found) if (n >= parallel_threshold)
+  for (Index i = 0; i < n; ++i) found = found || pred(i);
+  return found;
 }
 
 }  // namespace sph
