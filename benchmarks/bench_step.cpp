@@ -13,6 +13,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -186,7 +188,18 @@ box = [0.0, 0.0, {L}, {top}]
   return std::move(scene.sim);
 }
 
-/// Times sim->step(); items = the fluid and soil particles (the moving sets).
+/// A field of /proc/self/status in bytes ("VmRSS": resident now, "VmHWM": peak resident), 0 where unavailable.
+double status_bytes(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind(key + ":", 0) == 0) return 1024.0 * std::stod(line.substr(key.size() + 1));  // "...: N kB"
+  return 0.0;
+}
+
+/// Times sim->step(); items = the fluid and soil particles (the moving sets). Counters: the resident set after the
+/// steps per particle (the run's memory) and the peak of the whole process per particle (set-up included; with
+/// several benchmarks in one process it is the largest so far).
 void time_steps(benchmark::State& state, sph::Simulation<2>& sim) {
   for (int k = 0; k < 3; ++k) sim.step();  // warm up: the sets start to move
   sph::Index n = 0, walls = 0;
@@ -197,6 +210,8 @@ void time_steps(benchmark::State& state, sph::Simulation<2>& sim) {
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["particles"] = static_cast<double>(n);
   state.counters["walls"] = static_cast<double>(walls);
+  state.counters["rss_B_per_particle"] = status_bytes("VmRSS") / static_cast<double>(n);
+  state.counters["peak_B_per_particle"] = status_bytes("VmHWM") / static_cast<double>(n);
 }
 
 void set_threads(benchmark::State& state) {

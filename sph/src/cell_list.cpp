@@ -184,8 +184,8 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
   auto& ids = out.mutable_ids();
   offsets.resize(static_cast<std::size_t>(nq) + 1);
   offsets[0] = 0;
-  // One pass: every thread scans a contiguous block of queries into its own buffer (kept between calls), then
-  // the blocks are copied into place in block order. Row i is the same for any number of threads.
+  // One pass: every thread scans a contiguous block of queries, then the blocks are put in place in block order.
+  // Row i is the same for any number of threads.
   const int nt = nq >= parallel_threshold ? omp_get_max_threads() : 1;
   std::vector<Index> block_start(static_cast<std::size_t>(nt) + 1, 0);
 #pragma omp parallel num_threads(nt)
@@ -193,7 +193,10 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
     const int t = omp_get_thread_num(), team = omp_get_num_threads();  // team < nt inside another region
     const auto i0 = static_cast<Index>(static_cast<std::int64_t>(nq) * t / team);
     const auto i1 = static_cast<Index>(static_cast<std::int64_t>(nq) * (t + 1) / team);
-    static thread_local std::vector<Index> buffer;
+    // Thread 0's block comes first: it is written straight into the list (saving a copy of it in memory); the
+    // other threads write into buffers of their own, kept between calls.
+    static thread_local std::vector<Index> scratch;
+    std::vector<Index>& buffer = t == 0 ? ids : scratch;
     buffer.clear();
     for (Index i = i0; i < i1; ++i) {
       scan(queries[static_cast<std::size_t>(i)],
@@ -206,11 +209,13 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
     {
       for (int b = 0; b < team; ++b)
         block_start[static_cast<std::size_t>(b) + 1] += block_start[static_cast<std::size_t>(b)];
-      ids.resize(static_cast<std::size_t>(block_start[static_cast<std::size_t>(team)]));
-    }  // implicit barrier
+      ids.resize(static_cast<std::size_t>(block_start[static_cast<std::size_t>(team)]));  // keeps block 0
+    }                                                                                     // implicit barrier
     const Index base = block_start[static_cast<std::size_t>(t)];
-    for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;
-    std::copy(buffer.begin(), buffer.end(), ids.begin() + base);
+    if (t > 0) {
+      for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;
+      std::copy(scratch.begin(), scratch.end(), ids.begin() + base);
+    }
   }
 }
 
