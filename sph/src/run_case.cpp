@@ -1,5 +1,5 @@
-#include <sph/io/hdf5_io.hpp>
 #include <sph/io/csv_series.hpp>
+#include <sph/io/hdf5_io.hpp>
 #include <sph/io/particle_fields.hpp>
 #include <sph/io/run_case.hpp>
 #include <sph/io/scene.hpp>
@@ -75,6 +75,9 @@ std::int64_t run_dim(const fs::path& case_file, const RunOptions& opt) {
   const auto tiers = config.table("tiers");
   const auto tier = tiers.table(opt.tier);
   const Real dx = tier.real("dx", Bounds::positive());
+  // A tier's other keys (further resolutions, runs, end times) are the verification harness's, like [check]:
+  // `sph run` uses the tier's dx only.
+  tier.mark_all_used();
   for (const auto& t : {"quick", "full"})
     if (t != opt.tier && tiers.has(t)) tiers.table(t).mark_all_used();
   auto scene = build_scene<Dim>(config, dx);
@@ -140,8 +143,8 @@ std::int64_t run_dim(const fs::path& case_file, const RunOptions& opt) {
     sim.restore_last_good();
     const auto cp = opt.out_dir / "checkpoint_failure.h5";
     save_checkpoint(cp, sim, case_text);
-    throw SimulationError(fmt::format("{} (last good state, step {}, written to {})", e.what(), sim.step_count(),
-                                      cp.string()));
+    throw SimulationError(
+        fmt::format("{} (last good state, step {}, written to {})", e.what(), sim.step_count(), cp.string()));
   }
   if (scene.output.checkpoint_every > 0.0) save_checkpoint(opt.out_dir / "checkpoint.h5", sim, case_text);
   return sim.step_count();

@@ -138,6 +138,20 @@ TEST(RunCase, UnknownKeyInACaseFileIsAnError) {
   }
 }
 
+// Every case file of the verification suite runs with `sph run`: a tier's keys other than dx belong to the harness.
+TEST(RunCase, VerificationCaseFilesRun) {
+  for (const char* name : {"column_collapse", "falling_head", "bearing_capacity_clay", "simple_shear", "dam_break"}) {
+    TempDir dir(std::string("sph_test_run_case_") + name);
+    const fs::path file = fs::path(SPH_SOURCE_DIR) / "verification" / "cases" / name / "case.toml";
+    sph::io::RunOptions opt;
+    opt.tier = "quick";
+    opt.quiet = true;
+    opt.out_dir = dir.path / "out";
+    opt.end_time = 0.0;  // set up only (and write the outputs at t = 0)
+    EXPECT_NO_THROW(sph::io::run_case(file, opt)) << name;
+  }
+}
+
 // Water moving uniformly through a periodic channel stays uniform: the periodic images make every particle
 // see a full, symmetric neighbourhood (Galilean invariance of the scheme).
 TEST(Simulation, PeriodicChannelKeepsUniformFlow) {
