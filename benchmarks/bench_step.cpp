@@ -4,6 +4,7 @@
 //  - BM_WaterStep: weakly compressible water, dam-break setting (a water block 2:1 in a no-slip tank);
 //  - BM_SoilStep: Drucker-Prager soil, column-collapse setting (a soil block 2:1 on a no-slip base, the
 //    paper's phi = 19.8 deg, E = 0.84 MPa; it collapses under gravity);
+//  - BM_SoilStep3D: the same soil in 3-D (a block 2:1:1 on a no-slip base, free-slip walls; N = 1e4, 1e5);
 //  - BM_CoupledStep: soil-water mixture, falling-head setting (a saturated soil block, k = 1 cm/s, n = 0.4,
 //    under a water layer of a third of its height, in a tank): N counts soil and water particles together.
 #include <sph/io/case_file.hpp>
@@ -188,6 +189,91 @@ box = [0.0, 0.0, {L}, {top}]
   return std::move(scene.sim);
 }
 
+/// The soil block in 3-D: width x height x depth 2:1:1 of about n particles (dx = 1 mm) on a no-slip base, free-slip
+/// walls on the four sides.
+std::unique_ptr<sph::Simulation<3>> soil_block_3d(std::int64_t n) {
+  const double dx = 1e-3;
+  const auto ny = static_cast<int>(std::lround(std::cbrt(static_cast<double>(n) / 2.0)));
+  const double H = ny * dx, L = 2 * H, D = H;
+  const std::string text = fmt::format(R"(
+dimension = 3
+gravity = [0.0, -9.81, 0.0]
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [{lo}, {lo}, {lo}]
+hi = [{Lx}, {Ly}, {Lz}]
+periodic = [false, false, false]
+[time]
+dt = 1e-5
+adaptive = false
+end = 1.0
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[soil]]
+name = "soil"
+rho0 = 2650.0
+alpha = 0.1
+beta = 0.1
+xsph = 0.0
+damping = 0.0
+initial_stress = [0.0, 0.0, 0.0]
+[soil.material]
+model = "drucker_prager"
+E = 0.84e6
+nu = 0.3
+phi = 19.8
+c = 0.0
+psi = 0.0
+fit = "plane_strain_associated"
+[[soil.block]]
+box = [0.0, 0.0, 0.0, {L}, {H}, {D}]
+[[boundary]]
+name = "base"
+condition = "no_slip"
+velocity = [0.0, 0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, {L}, 0.0, {D}]
+pad = [3, 3, 3, 3, 0, 3]
+normal = [0.0, 1.0, 0.0]
+[[boundary]]
+name = "sides"
+condition = "free_slip"
+velocity = [0.0, 0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, 0.0, {Ht}, {D}]
+pad = [3, 0, 0, 0, 0, 0]
+normal = [1.0, 0.0, 0.0]
+[[boundary.wall]]
+box = [{L}, 0.0, 0.0, {L}, {Ht}, {D}]
+pad = [0, 0, 0, 3, 0, 0]
+normal = [-1.0, 0.0, 0.0]
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, {L}, {Ht}, 0.0]
+pad = [0, 0, 3, 0, 0, 0]
+normal = [0.0, 0.0, 1.0]
+[[boundary.wall]]
+box = [0.0, 0.0, {D}, {L}, {Ht}, {D}]
+pad = [0, 0, 0, 0, 0, 3]
+normal = [0.0, 0.0, -1.0]
+)",
+                                       fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 2 * H),
+                                       fmt::arg("Lz", D + 10 * dx), fmt::arg("L", L), fmt::arg("H", H),
+                                       fmt::arg("D", D), fmt::arg("Ht", 1.5 * H));
+  auto config = sph::io::Config::parse(text, "bench_soil_3d.toml");
+  auto scene = sph::io::build_scene<3>(config, dx);
+  scene.sim->initialise();
+  return std::move(scene.sim);
+}
+
 /// A field of /proc/self/status in bytes ("VmRSS": resident now, "VmHWM": peak resident), 0 where unavailable.
 double status_bytes(const std::string& key) {
   std::ifstream in("/proc/self/status");
@@ -200,7 +286,8 @@ double status_bytes(const std::string& key) {
 /// Times sim->step(); items = the fluid and soil particles (the moving sets). Counters: the resident set after the
 /// steps per particle (the run's memory) and the peak of the whole process per particle (set-up included; with
 /// several benchmarks in one process it is the largest so far).
-void time_steps(benchmark::State& state, sph::Simulation<2>& sim) {
+template <int Dim>
+void time_steps(benchmark::State& state, sph::Simulation<Dim>& sim) {
   for (int k = 0; k < 3; ++k) sim.step();  // warm up: the sets start to move
   sph::Index n = 0, walls = 0;
   for (const auto& f : sim.fluids()) n += f.particles.size();
@@ -232,6 +319,11 @@ void BM_SoilStep(benchmark::State& state) {
   time_steps(state, *soil_block(state.range(0), false));
 }
 
+void BM_SoilStep3D(benchmark::State& state) {
+  set_threads(state);
+  time_steps(state, *soil_block_3d(state.range(0)));
+}
+
 void BM_CoupledStep(benchmark::State& state) {
   set_threads(state);
   time_steps(state, *soil_block(state.range(0), true));
@@ -245,6 +337,12 @@ BENCHMARK(BM_WaterStep)
     ->MinTime(1.0);
 BENCHMARK(BM_SoilStep)
     ->ArgsProduct({{10000, 100000, 1000000}, {1, 2}})
+    ->ArgNames({"N", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+BENCHMARK(BM_SoilStep3D)
+    ->ArgsProduct({{10000, 100000}, {1, 2}})
     ->ArgNames({"N", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
