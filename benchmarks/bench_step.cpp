@@ -23,24 +23,25 @@
 
 namespace {
 
-std::unique_ptr<sph::Simulation<2>> dam_break(std::int64_t n) {
-  // Water block 2:1 (height:width) of about n particles, dx = 1 mm, in a tank four widths long.
-  const double dx = 1e-3;
-  const auto nx = static_cast<int>(std::lround(std::sqrt(static_cast<double>(n) / 2.0)));
-  const double a = nx * dx, H = 2 * a, L = 4 * a;
-  const std::string text = fmt::format(R"(
-dimension = 2
-gravity = [0.0, -9.81]
+/// The blocks every benchmark scene shares: dimension, gravity, cubic spline with h/dx = 1.2, a non-periodic domain
+/// from -10 dx to `hi`, the time step (fixed, or the CFL limit below `dt` when adaptive) and no output.
+std::string header(int dim, const std::vector<double>& hi, double dx, double dt, bool adaptive) {
+  const std::vector<double> lo(hi.size(), -10 * dx),
+      g = dim == 2 ? std::vector<double>{0.0, -9.81} : std::vector<double>{0.0, -9.81, 0.0};
+  const std::vector<std::string> periodic(hi.size(), "false");
+  return fmt::format(R"(
+dimension = {}
+gravity = [{}]
 [kernel]
 name = "cubic_spline"
 h_over_dx = 1.2
 [domain]
-lo = [{lo}, {lo}]
-hi = [{Lx}, {Ly}]
-periodic = [false, false]
+lo = [{}]
+hi = [{}]
+periodic = [{}]
 [time]
-dt = 1.0
-adaptive = true
+dt = {}
+adaptive = {}
 end = 1.0
 cfl = 0.25
 viscous = 0.125
@@ -49,6 +50,43 @@ body_force = 0.25
 snapshot_every = 0.0
 checkpoint_every = 0.0
 series_every = 0.0
+)",
+                     dim, fmt::join(g, ", "), fmt::join(lo, ", "), fmt::join(hi, ", "), fmt::join(periodic, ", "), dt,
+                     adaptive);
+}
+
+/// A Drucker-Prager soil set (the column-collapse material: phi = 19.8 deg, no cohesion, psi = 0) filling `box`.
+std::string soil(double rho0, double E, const std::vector<double>& box) {
+  return fmt::format(R"(
+[[soil]]
+name = "soil"
+rho0 = {}
+alpha = 0.1
+beta = 0.1
+xsph = 0.0
+damping = 0.0
+initial_stress = [0.0, 0.0, 0.0]
+[soil.material]
+model = "drucker_prager"
+E = {}
+nu = 0.3
+phi = 19.8
+c = 0.0
+psi = 0.0
+fit = "plane_strain_associated"
+[[soil.block]]
+box = [{}]
+)",
+                     rho0, E, fmt::join(box, ", "));
+}
+
+std::unique_ptr<sph::Simulation<2>> dam_break(std::int64_t n) {
+  // Water block 2:1 (height:width) of about n particles, dx = 1 mm, in a tank four widths long.
+  const double dx = 1e-3;
+  const auto nx = static_cast<int>(std::lround(std::sqrt(static_cast<double>(n) / 2.0)));
+  const double a = nx * dx, H = 2 * a, L = 4 * a;
+  const std::string text = header(2, {L + 10 * dx, 3 * H}, dx, 1.0, true) +
+                           fmt::format(R"(
 [[fluid]]
 name = "water"
 rho0 = 1000.0
@@ -79,7 +117,6 @@ box = [{L}, 0.0, {L}, {Hw}]
 pad = [0, 0, 3, 0]
 normal = [-1.0, 0.0]
 )",
-                                       fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 3 * H),
                                        fmt::arg("c0", 10 * std::sqrt(2 * 9.81 * H)), fmt::arg("H", H), fmt::arg("a", a),
                                        fmt::arg("L", L), fmt::arg("Hw", 1.5 * H));
   auto config = sph::io::Config::parse(text, "bench_dam_break.toml");
@@ -97,46 +134,9 @@ std::unique_ptr<sph::Simulation<2>> soil_block(std::int64_t n, bool saturated) {
   const double n_soil = saturated ? static_cast<double>(n) / (2.0 + 1.0 / 3.0) : static_cast<double>(n);
   const auto ny = static_cast<int>(std::lround(std::sqrt(n_soil / 2.0)));
   const double H = ny * dx, L = 2 * H, Hw = H / 3.0;
-  std::string text =
-      fmt::format(R"(
-dimension = 2
-gravity = [0.0, -9.81]
-[kernel]
-name = "cubic_spline"
-h_over_dx = 1.2
-[domain]
-lo = [{lo}, {lo}]
-hi = [{Lx}, {Ly}]
-periodic = [false, false]
-[time]
-dt = {dt}
-adaptive = false
-end = 1.0
-cfl = 0.25
-viscous = 0.125
-body_force = 0.25
-[output]
-snapshot_every = 0.0
-checkpoint_every = 0.0
-series_every = 0.0
-[[soil]]
-name = "soil"
-rho0 = {rho_s}
-alpha = 0.1
-beta = 0.1
-xsph = 0.0
-damping = 0.0
-initial_stress = [0.0, 0.0, 0.0]
-[soil.material]
-model = "drucker_prager"
-E = {E}
-nu = 0.3
-phi = 19.8
-c = 0.0
-psi = 0.0
-fit = "plane_strain_associated"
-[[soil.block]]
-box = [0.0, 0.0, {L}, {H}]
+  std::string text = header(2, {L + 10 * dx, 2 * H}, dx, saturated ? 5e-6 : 1e-5, false) +
+                     soil(saturated ? 1608.0 : 2650.0, saturated ? 3e6 : 0.84e6, {0.0, 0.0, L, H}) +
+                     fmt::format(R"(
 [[boundary]]
 name = "base"
 condition = "no_slip"
@@ -160,9 +160,7 @@ box = [{L}, 0.0, {L}, {Ht}]
 pad = [0, 0, 3, 0]
 normal = [-1.0, 0.0]
 )",
-                  fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 2 * H), fmt::arg("L", L),
-                  fmt::arg("H", H), fmt::arg("Ht", 1.5 * H), fmt::arg("rho_s", saturated ? 1608.0 : 2650.0),
-                  fmt::arg("E", saturated ? 3e6 : 0.84e6), fmt::arg("dt", saturated ? 5e-6 : 1e-5));
+                                 fmt::arg("L", L), fmt::arg("Ht", 1.5 * H));
   if (saturated)
     text += fmt::format(R"(
 [soil.seepage]
@@ -195,45 +193,9 @@ std::unique_ptr<sph::Simulation<3>> soil_block_3d(std::int64_t n) {
   const double dx = 1e-3;
   const auto ny = static_cast<int>(std::lround(std::cbrt(static_cast<double>(n) / 2.0)));
   const double H = ny * dx, L = 2 * H, D = H;
-  const std::string text = fmt::format(R"(
-dimension = 3
-gravity = [0.0, -9.81, 0.0]
-[kernel]
-name = "cubic_spline"
-h_over_dx = 1.2
-[domain]
-lo = [{lo}, {lo}, {lo}]
-hi = [{Lx}, {Ly}, {Lz}]
-periodic = [false, false, false]
-[time]
-dt = 1e-5
-adaptive = false
-end = 1.0
-cfl = 0.25
-viscous = 0.125
-body_force = 0.25
-[output]
-snapshot_every = 0.0
-checkpoint_every = 0.0
-series_every = 0.0
-[[soil]]
-name = "soil"
-rho0 = 2650.0
-alpha = 0.1
-beta = 0.1
-xsph = 0.0
-damping = 0.0
-initial_stress = [0.0, 0.0, 0.0]
-[soil.material]
-model = "drucker_prager"
-E = 0.84e6
-nu = 0.3
-phi = 19.8
-c = 0.0
-psi = 0.0
-fit = "plane_strain_associated"
-[[soil.block]]
-box = [0.0, 0.0, 0.0, {L}, {H}, {D}]
+  const std::string text = header(3, {L + 10 * dx, 2 * H, D + 10 * dx}, dx, 1e-5, false) +
+                           soil(2650.0, 0.84e6, {0.0, 0.0, 0.0, L, H, D}) +
+                           fmt::format(R"(
 [[boundary]]
 name = "base"
 condition = "no_slip"
@@ -265,9 +227,7 @@ box = [0.0, 0.0, {D}, {L}, {Ht}, {D}]
 pad = [0, 0, 0, 0, 0, 3]
 normal = [0.0, 0.0, -1.0]
 )",
-                                       fmt::arg("lo", -10 * dx), fmt::arg("Lx", L + 10 * dx), fmt::arg("Ly", 2 * H),
-                                       fmt::arg("Lz", D + 10 * dx), fmt::arg("L", L), fmt::arg("H", H),
-                                       fmt::arg("D", D), fmt::arg("Ht", 1.5 * H));
+                                       fmt::arg("L", L), fmt::arg("D", D), fmt::arg("Ht", 1.5 * H));
   auto config = sph::io::Config::parse(text, "bench_soil_3d.toml");
   auto scene = sph::io::build_scene<3>(config, dx);
   scene.sim->initialise();
