@@ -12,8 +12,10 @@
 namespace sph {
 
 /// Loops over fewer items than this run on one thread: below it the cost of waking the team exceeds the
-/// work (a few microseconds per parallel region, much more when the machine is oversubscribed).
-inline constexpr Index parallel_threshold = 4096;
+/// work (a few microseconds per parallel region, much more when the machine is oversubscribed). Measured on
+/// 2 threads: lowering it from 4096 to 1024 made 2500-3200-particle soil cases 1.3-1.8 times faster; 256 gained
+/// nothing more.
+inline constexpr Index parallel_threshold = 1024;
 
 /// Calls `pair(i, j)` for every neighbour j of every i, in row order; parallel over i.
 template <class PairFn>
