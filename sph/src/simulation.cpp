@@ -795,33 +795,44 @@ void Simulation<Dim>::soil_rates() {
 
 template <int Dim>
 void Simulation<Dim>::validate_state() const {
-  auto bad = [&](const ParticleSet<Dim>& p, Index i, const char* field) {
-    throw SimulationError(fmt::format("non-finite {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s",
-                                      field, i, p.id[i], p.name(), step_, time_));
+  enum class Problem { none, position, velocity, density, non_positive_density, acceleration, stress, outside };
+  // The first problem of particle i, in the order they are reported.
+  auto problem = [&](const ParticleSet<Dim>& p, Index i, bool solid) {
+    if (!p.x[i].allFinite()) return Problem::position;
+    if (!p.v[i].allFinite()) return Problem::velocity;
+    if (!std::isfinite(p.rho[i])) return Problem::density;
+    if (!(p.rho[i] > 0.0)) return Problem::non_positive_density;
+    if (!p.dvdt[i].allFinite()) return Problem::acceleration;
+    if (solid && !p.stress[i].allFinite()) return Problem::stress;
+    if (!domain_.contains(p.x[i])) return Problem::outside;
+    return Problem::none;
   };
-  auto invalid = [&](const ParticleSet<Dim>& p, Index i, bool solid) {
-    return !p.x[i].allFinite() || !p.v[i].allFinite() || !std::isfinite(p.rho[i]) || !(p.rho[i] > 0.0) ||
-           !p.dvdt[i].allFinite() || (solid && !p.stress[i].allFinite()) || !domain_.contains(p.x[i]);
-  };
-  auto check = [&](const ParticleSet<Dim>& p, bool solid) {
-    // A parallel test first; only a set with a bad particle is searched in order for the first one to name.
-    if (!any_particle(p.size(), [&](Index i) { return invalid(p, i, solid); })) return;
-    for (Index i = 0; i < p.size(); ++i) {
-      if (!p.x[i].allFinite()) bad(p, i, "position");
-      if (!p.v[i].allFinite()) bad(p, i, "velocity");
-      if (!std::isfinite(p.rho[i])) bad(p, i, "density");
-      if (!(p.rho[i] > 0.0))
-        throw SimulationError(
-            fmt::format("non-positive density {} of particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", p.rho[i],
-                        i, p.id[i], p.name(), step_, time_));
-      if (!p.dvdt[i].allFinite()) bad(p, i, "acceleration");
-      if (solid && !p.stress[i].allFinite()) bad(p, i, "stress");
-      if (!domain_.contains(p.x[i]))
+  auto report = [&](const ParticleSet<Dim>& p, Index i, Problem what) {
+    const auto where =
+        fmt::format("particle {} (id {}) in set '{}' at step {}, t = {:.9g} s", i, p.id[i], p.name(), step_, time_);
+    switch (what) {
+      case Problem::non_positive_density:
+        throw SimulationError(fmt::format("non-positive density {} of {}", p.rho[i], where));
+      case Problem::outside:
         throw SimulationError(
             fmt::format("particle {} (id {}) of set '{}' left the domain at step {}, t = {:.9g} s: "
                         "x = ({})",
                         i, p.id[i], p.name(), step_, time_, fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", ")));
+      default: {
+        const char* field = what == Problem::position       ? "position"
+                            : what == Problem::velocity     ? "velocity"
+                            : what == Problem::density      ? "density"
+                            : what == Problem::acceleration ? "acceleration"
+                                                            : "stress";
+        throw SimulationError(fmt::format("non-finite {} of {}", field, where));
+      }
     }
+  };
+  auto check = [&](const ParticleSet<Dim>& p, bool solid) {
+    // A parallel test first; only a set with a bad particle is searched in order for the first one to name.
+    if (!any_particle(p.size(), [&](Index i) { return problem(p, i, solid) != Problem::none; })) return;
+    for (Index i = 0; i < p.size(); ++i)
+      if (const Problem what = problem(p, i, solid); what != Problem::none) report(p, i, what);
   };
   for (const auto& f : fluids_) check(f.particles, false);
   for (const auto& f : soils_) check(f.particles, true);
