@@ -57,17 +57,12 @@ void CellList<Dim>::rebin(const std::vector<Vec<Dim>>& positions) {
   for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   sorted_x_.resize(n);
-  // Fill each cell from its end backwards (the scan over j descending keeps the order stable), using
-  // cell_start_[c + 1] as the cursor: afterwards it has moved down to the start of cell c, i.e. cell_start_ is
-  // shifted by one and is put back below.
-  for (std::size_t j = n; j-- > 0;) {
-    const auto slot = static_cast<std::size_t>(--cell_start_[static_cast<std::size_t>(cell_[j]) + 1]);
+  cursor_.assign(cell_start_.begin(), cell_start_.end() - 1);  // next free slot of each cell
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto slot = static_cast<std::size_t>(cursor_[static_cast<std::size_t>(cell_[j])]++);
     sorted_[slot] = static_cast<Index>(j);
     sorted_x_[slot] = positions[j];
   }
-  // Now cell_start_[c + 1] is the start of cell c; shift back so that cell_start_[c] is.
-  for (std::size_t c = 0; c < total; ++c) cell_start_[c] = cell_start_[c + 1];
-  cell_start_[total] = static_cast<Index>(n);
 }
 
 template <int Dim>

@@ -940,16 +940,24 @@ void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
 }  // namespace
 
 template <int Dim>
-void Simulation<Dim>::save_backup() {
+void Simulation<Dim>::transfer_backup(bool save) {
   backup_.fluids.resize(fluids_.size());
   backup_.soils.resize(soils_.size());
   backup_.boundaries.resize(boundaries_.size());
-  for (std::size_t k = 0; k < fluids_.size(); ++k) transfer(fluids_[k].particles, backup_.fluids[k], Kept::fluid, true);
-  for (std::size_t k = 0; k < soils_.size(); ++k) transfer(soils_[k].particles, backup_.soils[k], Kept::soil, true);
+  for (std::size_t k = 0; k < fluids_.size(); ++k) transfer(fluids_[k].particles, backup_.fluids[k], Kept::fluid, save);
+  for (std::size_t k = 0; k < soils_.size(); ++k) transfer(soils_[k].particles, backup_.soils[k], Kept::soil, save);
   for (std::size_t k = 0; k < boundaries_.size(); ++k) {
-    transfer(boundaries_[k].particles, backup_.boundaries[k], Kept::boundary, true);
-    backup_.boundaries[k].force = boundaries_[k].force;
+    transfer(boundaries_[k].particles, backup_.boundaries[k], Kept::boundary, save);
+    if (save)
+      backup_.boundaries[k].force = boundaries_[k].force;
+    else
+      boundaries_[k].force = backup_.boundaries[k].force;
   }
+}
+
+template <int Dim>
+void Simulation<Dim>::save_backup() {
+  transfer_backup(true);
   backup_.time = time_;
   backup_.dt = dt_;
   backup_.step = step_;
@@ -957,13 +965,7 @@ void Simulation<Dim>::save_backup() {
 
 template <int Dim>
 void Simulation<Dim>::restore_last_good() {
-  for (std::size_t k = 0; k < fluids_.size(); ++k)
-    transfer(fluids_[k].particles, backup_.fluids[k], Kept::fluid, false);
-  for (std::size_t k = 0; k < soils_.size(); ++k) transfer(soils_[k].particles, backup_.soils[k], Kept::soil, false);
-  for (std::size_t k = 0; k < boundaries_.size(); ++k) {
-    transfer(boundaries_[k].particles, backup_.boundaries[k], Kept::boundary, false);
-    boundaries_[k].force = backup_.boundaries[k].force;
-  }
+  transfer_backup(false);
   time_ = backup_.time;
   dt_ = backup_.dt;
   step_ = backup_.step;

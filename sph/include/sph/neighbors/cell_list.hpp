@@ -52,6 +52,7 @@ class CellList {
   bool any_periodic_ = false;
   std::vector<Index> cell_start_;   ///< size num_cells + 1
   std::vector<Index> cell_;         ///< cell of each source point (scratch of the binning)
+  std::vector<Index> cursor_;       ///< next free slot of each cell (scratch of the binning)
   std::vector<Index> sorted_;       ///< source ids sorted by cell
   std::vector<Vec<Dim>> sorted_x_;  ///< source positions in cell order (contiguous scan)
 };

@@ -228,6 +228,7 @@ class Simulation {
     std::int64_t step = 0;
   } backup_;
   void save_backup();
+  void transfer_backup(bool save);  ///< the kept fields into the backup (save) or back
 
   std::vector<std::vector<Real>> soil_volume_;  ///< m / rho of each soil particle (scratch of soil_rates)
   // Cell lists of each set, rebinned every step.
