@@ -465,11 +465,13 @@ void Simulation<Dim>::boundary_forces() {
               const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
               const Real c = F.sound_speed();
               const auto& nl = bs_[b][s];
+              const bool mirrored = B.soil_stress == WallStress::mirrored;
               for_each_neighbor(nl, j, [&](Index i) {
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]),
                                                 p.rho[i] * w.mass[j] / w.rho[j], p.rho[i], p.rho[i], p.stress[i],
-                                                w.stress[j], soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), c, av);
+                                                mirrored ? p.stress[i] : w.stress[j],
+                                                soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), c, av);
               });
             }
           });
@@ -663,10 +665,11 @@ void Simulation<Dim>::soil_forces() {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = sb_[a][b];
+              const bool mirrored = B.soil_stress == WallStress::mirrored;
               for_each_neighbor(nl, i, [&](Index j) {
                 // A boundary particle stands for its volume m_w / rho_w of the solid, at the solid's density.
                 acc += soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), p.rho[i] * w.mass[j] / w.rho[j],
-                                       p.rho[i], p.rho[i], p.stress[i], w.stress[j],
+                                       p.rho[i], p.rho[i], p.stress[i], mirrored ? p.stress[i] : w.stress[j],
                                        soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), ci, av);
               });
             }

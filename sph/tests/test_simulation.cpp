@@ -302,6 +302,45 @@ pad = [0, 0, 0, 3]
 normal = [0.0, -1.0]
 )";
 
+// A stress-free soil under gravity with a rigid body resting on it. The body's particles extrapolate their
+// stress from the soil with Adami's body-force term, which gives a wall above the soil a tension of about
+// rho g r; a body with soil_stress = "mirrored" shows each soil particle its own (zero) stress instead.
+std::string resting_body(const std::string& soil_stress) {
+  std::string text = kShear;
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("gravity = [0.0, 0.0]", "gravity = [0.0, -9.81]");
+  replace("periodic = [true, false]", "periodic = [false, false]");
+  replace("initial_stress = [-10.0e3, -10.0e3, -10.0e3]", "initial_stress = [0.0, 0.0, 0.0]");
+  replace("velocity = [1.0, 0.0]", "velocity = [0.0, 0.0]");
+  replace("name = \"plate\"\n", "name = \"plate\"\nsoil_stress = \"" + soil_stress + "\"\n");
+  return text;
+}
+
+TEST(SoilSimulation, MirroredWallShowsTheSoilItsOwnStress) {
+  auto extrapolated = make(resting_body("extrapolated"), 0.02);
+  auto mirrored = make(resting_body("mirrored"), 0.02);
+  extrapolated->step();
+  mirrored->step();
+  // The first step starts at rest: no viscosity, so a stress-free particle feels only gravity and the walls'
+  // stress. Compare the top layer (next to the plate, far from the base).
+  const auto& pe = extrapolated->soils()[0].particles;
+  const auto& pm = mirrored->soils()[0].particles;
+  int top = 0;
+  for (Index i = 0; i < pm.size(); ++i) {
+    if (pm.x[i][1] < 0.18) continue;
+    ++top;
+    EXPECT_NEAR(pm.dvdt[i][1], -9.81, 1e-12) << "particle " << i;
+    EXPECT_GT(std::abs(pe.dvdt[i][1] + 9.81), 1e-3) << "particle " << i << ": the extrapolated wall should pull";
+  }
+  EXPECT_GT(top, 0);
+  EXPECT_NEAR(mirrored->boundaries()[1].force.norm(), 0.0, 1e-12);
+  EXPECT_GT(extrapolated->boundaries()[1].force.norm(), 0.0);
+}
+
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
   const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
   std::filesystem::create_directories(dir);

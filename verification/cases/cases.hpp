@@ -14,6 +14,7 @@ std::unique_ptr<Case> make_simple_shear();
 std::unique_ptr<Case> make_geostatic_column();
 std::unique_ptr<Case> make_column_collapse();
 std::unique_ptr<Case> make_bearing_capacity_clay();
+std::unique_ptr<Case> make_bearing_capacity_sand();
 std::unique_ptr<Case> make_falling_head();
 
 }  // namespace sph::verify

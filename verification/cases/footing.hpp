@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,29 @@ namespace sph::verify::footing {
 
 constexpr int Dim = 2;
 
+/// Reissner's N_q = e^(pi tan phi) tan^2(45 deg + phi/2), on which the textbook N_gamma formulas build.
+inline Real bearing_n_q(Real phi_deg) {
+  const Real phi = phi_deg * std::numbers::pi / 180.0;
+  const Real t = std::tan(0.25 * std::numbers::pi + 0.5 * phi);
+  return std::exp(std::numbers::pi * std::tan(phi)) * t * t;
+}
+/// Meyerhof (1963): N_gamma = (N_q - 1) tan(1.4 phi).
+inline Real n_gamma_meyerhof(Real phi_deg) {
+  return (bearing_n_q(phi_deg) - 1.0) * std::tan(1.4 * phi_deg * std::numbers::pi / 180.0);
+}
+/// Hansen (1970): N_gamma = 1.5 (N_q - 1) tan phi.
+inline Real n_gamma_hansen(Real phi_deg) {
+  return 1.5 * (bearing_n_q(phi_deg) - 1.0) * std::tan(phi_deg * std::numbers::pi / 180.0);
+}
+/// Vesic (1973): N_gamma = 2 (N_q + 1) tan phi.
+inline Real n_gamma_vesic(Real phi_deg) {
+  return 2.0 * (bearing_n_q(phi_deg) + 1.0) * std::tan(phi_deg * std::numbers::pi / 180.0);
+}
+
 struct Series {
   std::vector<Real> s, q;    ///< settlement [m] and footing pressure F_y / B [Pa]
   std::vector<Real> q_soil;  ///< mean -sigma_yy of the soil particles just below the footing (the paper's measure)
+  std::string stopped;       ///< the solver's message if the state became invalid before the end (empty: it did not)
 };
 
 /// Mean -sigma_yy of the soil particles within one spacing below the footing's base and under its width.
@@ -69,7 +90,8 @@ inline Real window_mean(const Series& r, const std::vector<Real>& v, Real B, con
 
 /// Push the footing (moving at its prescribed velocity from the current time) until `end_time`, sampling
 /// every `every` seconds; settlement counts from `t0`. Writes the particles once the settlement reaches
-/// `snapshot_s` (if a file is given).
+/// `snapshot_s` (if a file is given). If the state becomes invalid (NaN, a particle leaving the domain) the
+/// series so far is returned with the solver's message in `stopped`.
 inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Real dx, Real B,
                    const std::filesystem::path& snapshot_file, Real snapshot_s, const std::string& header,
                    const std::function<void(const ProgressInfo&)>& progress) {
@@ -82,19 +104,31 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    r.q_soil.push_back(soil_pressure_below(s, dx));
                  }});
   bool written = snapshot_file.empty();
+  auto snapshot = [&](const Simulation<Dim>& s, const char* when) {
+    written = true;
+    const auto& p = s.soils()[0].particles;
+    const auto& foot = s.boundaries().back();
+    std::ofstream out(snapshot_file);
+    out << fmt::format(
+        "# {}, dx = {} m, t = {:.4f} s, B = {} m{}\nset,x_m,y_m,plastic_shear_strain,vx_m_s,vy_m_s,p_Pa\n", header, dx,
+        s.time(), B, when);
+    for (Index i = 0; i < p.size(); ++i)
+      out << fmt::format("soil,{},{},{},{},{},{}\n", p.x[i][0], p.x[i][1], p.plastic_strain[i], p.v[i][0], p.v[i][1],
+                         -p.stress[i].trace() / 3.0);
+    for (Index i = 0; i < foot.particles.size(); ++i)
+      out << fmt::format("footing,{},{},0,{},{},{}\n", foot.particles.x[i][0], foot.particles.x[i][1], foot.velocity[0],
+                         foot.velocity[1], -foot.particles.stress[i].trace() / 3.0);
+  };
   obs.push_back({0.0, [&](const Simulation<Dim>& s) {
-                   if (written || V * (s.time() - t0) < snapshot_s) return;
-                   written = true;
-                   const auto& p = s.soils()[0].particles;
-                   const auto& f = s.boundaries().back().particles;
-                   std::ofstream out(snapshot_file);
-                   out << fmt::format("# {}, dx = {} m, t = {:.4f} s, B = {} m\nset,x_m,y_m,plastic_shear_strain\n",
-                                      header, dx, s.time(), B);
-                   for (Index i = 0; i < p.size(); ++i)
-                     out << fmt::format("soil,{},{},{}\n", p.x[i][0], p.x[i][1], p.plastic_strain[i]);
-                   for (Index i = 0; i < f.size(); ++i) out << fmt::format("footing,{},{},0\n", f.x[i][0], f.x[i][1]);
+                   if (!written && V * (s.time() - t0) >= snapshot_s) snapshot(s, "");
                  }});
-  run_until<Dim>(sim, end_time, obs, progress);
+  try {
+    run_until<Dim>(sim, end_time, obs, progress);
+  } catch (const SimulationError& e) {  // keep what was measured up to here; the checks report the stop
+    r.stopped = e.what();
+    sim.restore_last_good();
+    if (!written) snapshot(sim, " (the last good step before the run stopped)");
+  }
   return r;
 }
 

@@ -24,7 +24,15 @@ struct Run {
   Real c = 0.0, dx = 0.0;
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Index particles = 0;
+  std::string stopped;  ///< the solver's message if the push stopped early (empty: it reached the end)
 };
+
+Run make_run(Real c, Real dx) {
+  Run r;
+  r.c = c;
+  r.dx = dx;
+  return r;
+}
 
 class BearingCapacityClay final : public Case {
  public:
@@ -43,11 +51,11 @@ class BearingCapacityClay final : public Case {
     if (cs.empty()) chk.fail("run", "at least one [[check.run]] with c is required");
     const Real dx = tier.real("dx", io::Bounds::positive());
     for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(cs.size()) - 1)))
-      runs_.push_back({cs[static_cast<std::size_t>(k)], dx, 0.0, 0.0, 0});
+      runs_.push_back(make_run(cs[static_cast<std::size_t>(k)], dx));
     if (runs_.empty()) tier.fail("runs", "at least one run is required");
     for (const Real f : tier.reals("refinement", io::Bounds::positive())) {
       if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
-      refinement_.push_back({runs_.front().c, f, 0.0, 0.0, 0});
+      refinement_.push_back(make_run(runs_.front().c, f));
     }
     auto scene = io::build_scene<Dim>(config, dx);
     const auto& sim = *scene.sim;
@@ -76,6 +84,11 @@ class BearingCapacityClay final : public Case {
     for (const auto& r : runs_)
       checks.relative(fmt::format("q_u at s/B = {}-{}, c = {} kPa, dx = {} m", window_[0], window_[1], r.c / 1e3, r.dx),
                       r.q_u, kPrandtl * r.c, tol_, "Pa", src + " (REFERENCE.md: within 10 % at dx = 0.01 m)");
+    for (const auto* r : {&runs_, &refinement_})
+      for (const auto& run : *r)
+        if (!run.stopped.empty())
+          checks.info(fmt::format("run stopped early, c = {} kPa, dx = {} m", run.c / 1e3, run.dx), 0.0, "-",
+                      run.stopped);
     for (const auto& r : runs_)
       checks.info(fmt::format("q_u / c, c = {} kPa", r.c / 1e3), r.q_u / r.c, "-",
                   fmt::format("Prandtl 5.142; {} particles; the soil's -sigma_yy just below the footing (the "
@@ -125,6 +138,7 @@ class BearingCapacityClay final : public Case {
                        fmt::format("c = {} kPa, dx = {} m: t = {:.3f} / {} s, {:.0f} steps/s, ETA {:.0f} s", r.c / 1e3,
                                    r.dx, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
         });
+    r.stopped = series.stopped;
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, r.c,

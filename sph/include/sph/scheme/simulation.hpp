@@ -49,6 +49,14 @@ namespace sph {
 
 enum class WallCondition { no_slip, free_slip };
 
+/// The stress a wall particle shows a soil particle in their pair.
+/// - `extrapolated`: the Shepard average of the soil around the wall particle with Adami et al. (2012)'s
+///   body-force term (the default; right for a wall that the soil lies against along its whole face).
+/// - `mirrored`: the soil particle's own stress, sigma_w = sigma_i in each pair (the mirror/ghost idea of
+///   Bui et al. 2008). For a rigid body with corners in a free surface (a footing): its corner particles
+///   would otherwise show the stress of the loaded soil beneath to the unloaded soil beside it, and push it.
+enum class WallStress { extrapolated, mirrored };
+
 /// Raised when the state becomes invalid (NaN/Inf, a particle outside the domain, a time step above a
 /// stability limit during the run). The message names the set, particle, field, step and time.
 class SimulationError : public std::runtime_error {
@@ -113,6 +121,7 @@ template <int Dim>
 struct BoundarySet {
   ParticleSet<Dim> particles;  ///< `normal` must point out of the wall into the fluid
   WallCondition condition = WallCondition::no_slip;
+  WallStress soil_stress = WallStress::extrapolated;
   Vec<Dim> velocity = Vec<Dim>::Zero();  ///< prescribed rigid velocity (zero for a fixed wall)
   bool record_force = false;
   /// Water passes through (a screen that holds only the soil, e.g. the porous plate under a permeameter sample).

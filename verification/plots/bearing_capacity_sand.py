@@ -1,0 +1,90 @@
+"""Figures of bearing_capacity_sand: footing pressure against settlement with the band of classical
+N_gamma solutions (paper Fig. 18), and the particles coloured by accumulated plastic shear strain
+(paper Fig. 17)."""
+import csv
+import glob
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def rows(path):
+    with open(path) as f:
+        head = f.readline()
+        data = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return head, data
+
+
+def field(head, key, unit):
+    return float(head.split(key + " =")[1].split(unit)[0].strip().rstrip(","))
+
+
+def textbook(phi_deg):
+    """N_gamma of the classical solutions (the same formulas and values as the case's report)."""
+    phi = math.radians(phi_deg)
+    nq = math.exp(math.pi * math.tan(phi)) * math.tan(math.pi / 4 + phi / 2) ** 2
+    return {
+        "Terzaghi (1943)": 45.4,
+        "Meyerhof (1963)": (nq - 1) * math.tan(1.4 * phi),
+        "Hansen (1970)": 1.5 * (nq - 1) * math.tan(phi),
+        "Vesic (1973)": 2 * (nq + 1) * math.tan(phi),
+        "exact smooth (Martin 2005)": 17.58,
+        "exact rough (Martin 2005)": 34.48,
+    }
+
+
+def main(out):
+    files = sorted(glob.glob(os.path.join(out, "pressure_*.csv")), key=lambda p: int(p.split("_")[-1][:-4]))
+    if not files:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    phi = None
+    for path in files:
+        head, d = rows(path)
+        phi = field(head, "phi", "deg")
+        ax.plot([float(r["s_over_B"]) for r in d], [float(r["q_over_ref"]) for r in d], lw=1,
+                label=f"SPH, psi = {field(head, 'psi', 'deg'):g} deg, dx = {field(head, 'dx', 'm'):g} m")
+    values = textbook(phi)
+    lo, hi = min(values.values()), max(values.values())
+    ax.axhspan(lo, hi, color="tab:green", alpha=0.12, label="classical solutions")
+    label_y = -1e9
+    for name, v in sorted(values.items(), key=lambda kv: kv[1]):
+        ax.axhline(v, lw=0.8, ls="--" if "rough" in name else ":", color="k" if "rough" in name else "gray")
+        label_y = max(v, label_y + 2.5)  # keep close values' labels apart
+        ax.text(0.151, label_y, f"{name}: {v:.2f}", fontsize=6, va="center")
+    ax.axvspan(0.09, 0.11, color="gray", alpha=0.2, label="read q_u here")
+    ax.set_xlim(0, 0.2)
+    ax.set_xlabel("settlement s / B")
+    ax.set_ylabel(r"$q / (\frac{1}{2}\gamma B)$  (= $N_\gamma$ at failure)")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title(f"strip footing on sand, phi = {phi:g} deg", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "bearing_pressure.png"), dpi=120)
+
+    for path in sorted(glob.glob(os.path.join(out, "particles_*.csv"))):
+        head, d = rows(path)
+        B = field(head, "B", "m")
+        dx = field(head, "dx", "m")
+        soil = [r for r in d if r["set"] == "soil"]
+        foot = [r for r in d if r["set"] == "footing"]
+        fig, ax = plt.subplots(figsize=(9, 3.8))
+        sc = ax.scatter([float(r["x_m"]) for r in soil], [float(r["y_m"]) for r in soil],
+                        c=[float(r["plastic_shear_strain"]) for r in soil], s=6, cmap="jet", vmin=0, vmax=0.2,
+                        rasterized=True)
+        ax.scatter([float(r["x_m"]) for r in foot], [float(r["y_m"]) for r in foot], s=8, c="k", marker="s")
+        fig.colorbar(sc, ax=ax, label=r"accumulated plastic shear strain $\varepsilon_p^s$")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(head.strip("# \n"), fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, os.path.basename(path)[:-4] + ".png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
