@@ -115,7 +115,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     const Real alpha = sc.real("alpha", Bounds::non_negative());
     const Real beta = sc.real("beta", Bounds::non_negative());
     const Real xsph = sc.real("xsph", Bounds::closed(0.0, 1.0));
-    SoilSet<Dim> set{ParticleSet<Dim>(name), std::move(material)};
+    SoilSet<Dim> set{ParticleSet<Dim>(name, ParticleKind::soil), std::move(material)};
     set.alpha = alpha;
     set.beta = beta;
     set.xsph = xsph;
@@ -156,7 +156,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     wp.c0 = fc.real("c0", Bounds::positive());
     wp.eos = fc.choice("eos", {"tait", "linear"}) == "tait" ? EquationOfState::tait : EquationOfState::linear;
     wp.nu = fc.real("nu", Bounds::non_negative());
-    FluidSet<Dim> set{ParticleSet<Dim>(fc.string("name")), Water(wp)};
+    FluidSet<Dim> set{ParticleSet<Dim>(fc.string("name"), ParticleKind::fluid), Water(wp)};
     set.alpha = fc.real("alpha", Bounds::non_negative());
     set.beta = fc.real("beta", Bounds::non_negative());
     set.xsph = fc.real("xsph", Bounds::closed(0.0, 1.0));
@@ -182,7 +182,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
 
   for (const auto& bc : config.tables("boundary")) {
     BoundarySet<Dim> set;
-    set.particles = ParticleSet<Dim>(bc.string("name"));
+    set.particles = ParticleSet<Dim>(bc.string("name"), ParticleKind::boundary);
     set.condition = bc.choice("condition", {"no_slip", "free_slip"}) == "no_slip" ? WallCondition::no_slip
                                                                                   : WallCondition::free_slip;
     set.velocity = vec<Dim>(bc, "velocity");

@@ -366,3 +366,33 @@ TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdenticall
 }
 
 }  // namespace
+
+namespace {
+
+// Each kind of set carries only the fields the scheme uses; `all` (sets built by hand) carries every field.
+TEST(ParticleSet, KindDecidesTheFieldsCarried) {
+  using sph::ParticleKind;
+  using sph::ParticleSet;
+  ParticleSet<2> water("water", ParticleKind::fluid), soil("soil", ParticleKind::soil),
+      wall("wall", ParticleKind::boundary), any("any");
+  for (auto* p : {&water, &soil, &wall, &any}) p->resize(5);
+  EXPECT_TRUE(water.stress.empty() && water.plastic_strain.empty() && water.normal.empty() && water.vbc.empty());
+  EXPECT_EQ(water.pressure.size(), 5u);
+  EXPECT_EQ(soil.stress.size(), 5u);
+  EXPECT_EQ(soil.plastic_strain.size(), 5u);
+  EXPECT_TRUE(soil.normal.empty() && soil.vbc.empty());
+  EXPECT_EQ(wall.normal.size(), 5u);
+  EXPECT_EQ(wall.stress.size(), 5u);
+  EXPECT_EQ(any.vbc.size(), 5u);
+  EXPECT_EQ(any.stress.size(), 5u);
+}
+
+// A scene's sets get their kinds: a water set carries no stress tensor.
+TEST(ParticleSet, SceneSetsCarryOnlyTheirFields) {
+  auto sim = make();
+  ASSERT_FALSE(sim->fluids().empty());
+  EXPECT_TRUE(sim->fluids()[0].particles.stress.empty());
+  EXPECT_FALSE(sim->boundaries()[0].particles.normal.empty());
+}
+
+}  // namespace
