@@ -15,6 +15,8 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace sph::verify::footing {
@@ -45,6 +47,52 @@ struct Series {
   std::vector<Real> q_soil;  ///< mean -sigma_yy of the soil particles just below the footing (the paper's measure)
   std::string stopped;       ///< the solver's message if the state became invalid before the end (empty: it did not)
 };
+
+/// The runs of a tier: (value of the case's [[check.run]] key, dx) at the tier's dx for each index in `runs`,
+/// and the `refinement` levels (finer dx) for the first of them.
+struct RunPlan {
+  std::vector<std::pair<Real, Real>> runs, refinement;
+};
+
+inline RunPlan plan_runs(const io::Config& tier, const std::vector<Real>& values) {
+  RunPlan plan;
+  const Real dx = tier.real("dx", io::Bounds::positive());
+  for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(values.size()) - 1)))
+    plan.runs.emplace_back(values[static_cast<std::size_t>(k)], dx);
+  if (plan.runs.empty()) tier.fail("runs", "at least one run is required");
+  for (const Real f : tier.reals("refinement", io::Bounds::positive())) {
+    if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
+    plan.refinement.emplace_back(plan.runs.front().first, f);
+  }
+  return plan;
+}
+
+/// [check] read_at = [s0/B, s1/B]: the settlement window q_u is read over.
+inline std::vector<Real> read_window(const io::Config& chk) {
+  auto w = chk.reals("read_at", io::Bounds::positive());
+  if (w.size() != 2 || !(w[1] > w[0])) chk.fail("read_at", "needs [s0/B, s1/B] with s1 > s0");
+  return w;
+}
+
+inline Real footing_width(const Simulation<Dim>& sim, Real dx);
+
+/// The shape every footing case needs: one Drucker-Prager [[soil]] set and the footing as the last
+/// [[boundary]] with record_force = true, whose bottom row spans [check] footing_width. Returns the soil's
+/// parameters.
+inline DruckerPragerParams check_footing_scene(const io::Config& config, const Simulation<Dim>& sim, Real dx, Real B,
+                                               const std::string& case_name) {
+  if (sim.soils().size() != 1 || sim.boundaries().empty() || !sim.boundaries().back().record_force)
+    config.fail("boundary", case_name +
+                                " needs one [[soil]] set and the footing as the last [[boundary]], with "
+                                "record_force = true");
+  if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
+    config.fail("soil", case_name + " needs model = \"drucker_prager\"");
+  const Real width = footing_width(sim, dx);
+  if (std::abs(width - B) > 1e-9)
+    config.table("check").fail("footing_width",
+                               fmt::format("the footing's bottom row spans {} m at dx = {} m, not B", width, dx));
+  return std::get<DruckerPrager>(sim.soils()[0].material).params();
+}
 
 /// Mean -sigma_yy of the soil particles within one spacing below the footing's base and under its width.
 inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {

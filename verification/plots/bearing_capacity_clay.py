@@ -1,7 +1,6 @@
 """Figures of bearing_capacity_clay: footing pressure against settlement for each cohesion with Prandtl's
 (2 + pi) c (paper Figs. 15-16), q_u / c against c and against resolution, and the particles coloured by
 accumulated plastic shear strain with Prandtl's mechanism drawn over them (paper Fig. 13)."""
-import csv
 import glob
 import math
 import os
@@ -11,19 +10,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from footing_csv import field, rows  # noqa: E402
 
 NC = 2.0 + math.pi
-
-
-def rows(path):
-    with open(path) as f:
-        head = f.readline()
-        data = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    return head, data
-
-
-def field(head, key, unit):
-    return float(head.split(key + " =")[1].split(unit)[0].strip().rstrip(","))
 
 
 def prandtl_outline(xc, ys, B):

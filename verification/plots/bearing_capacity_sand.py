@@ -1,7 +1,6 @@
 """Figures of bearing_capacity_sand: footing pressure against settlement with the band of classical
 N_gamma solutions (paper Fig. 18), and the particles coloured by accumulated plastic shear strain
 (paper Fig. 17)."""
-import csv
 import glob
 import math
 import os
@@ -11,17 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def rows(path):
-    with open(path) as f:
-        head = f.readline()
-        data = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    return head, data
-
-
-def field(head, key, unit):
-    return float(head.split(key + " =")[1].split(unit)[0].strip().rstrip(","))
+from footing_csv import field, rows  # noqa: E402
 
 
 def textbook(phi_deg):

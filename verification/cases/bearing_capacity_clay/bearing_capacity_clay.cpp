@@ -41,35 +41,20 @@ class BearingCapacityClay final : public Case {
     const auto chk = config.table("check");
     B_ = chk.real("footing_width", io::Bounds::positive());
     E_over_c_ = chk.real("E_over_c", io::Bounds::positive());
-    window_ = chk.reals("read_at", io::Bounds::positive());
-    if (window_.size() != 2 || !(window_[1] > window_[0])) chk.fail("read_at", "needs [s0/B, s1/B] with s1 > s0");
+    window_ = footing::read_window(chk);
     tol_ = chk.real("tolerance", io::Bounds::positive());
     fine_tol_ = chk.real("fine_tolerance", io::Bounds::positive());
     snapshot_at_ = chk.real("snapshot_at", io::Bounds::positive());
     std::vector<Real> cs;
     for (const auto& r : chk.tables("run")) cs.push_back(r.real("c", io::Bounds::positive()));
     if (cs.empty()) chk.fail("run", "at least one [[check.run]] with c is required");
-    const Real dx = tier.real("dx", io::Bounds::positive());
-    for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(cs.size()) - 1)))
-      runs_.push_back(make_run(cs[static_cast<std::size_t>(k)], dx));
-    if (runs_.empty()) tier.fail("runs", "at least one run is required");
-    for (const Real f : tier.reals("refinement", io::Bounds::positive())) {
-      if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
-      refinement_.push_back(make_run(runs_.front().c, f));
-    }
+    const auto plan = footing::plan_runs(tier, cs);
+    for (const auto& [c, dx] : plan.runs) runs_.push_back(make_run(c, dx));
+    for (const auto& [c, dx] : plan.refinement) refinement_.push_back(make_run(c, dx));
+    const Real dx = runs_.front().dx;
     auto scene = io::build_scene<Dim>(config, dx);
-    const auto& sim = *scene.sim;
-    if (sim.soils().size() != 1 || sim.boundaries().empty() || !sim.boundaries().back().record_force)
-      config.fail("boundary",
-                  "bearing_capacity_clay needs one [[soil]] set and the footing as the last "
-                  "[[boundary]], with record_force = true");
-    if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
-      config.fail("soil", "bearing_capacity_clay needs model = \"drucker_prager\"");
-    base_ = std::get<DruckerPrager>(sim.soils()[0].material).params();
+    base_ = footing::check_footing_scene(config, *scene.sim, dx, B_, "bearing_capacity_clay");
     if (base_.phi_deg != 0.0) config.fail("soil", "Prandtl's (2 + pi) c holds for phi = 0 (undrained clay)");
-    const Real width = footing::footing_width(sim, dx);
-    if (std::abs(width - B_) > 1e-9)
-      chk.fail("footing_width", fmt::format("the footing's bottom row spans {} m at dx = {} m, not B", width, dx));
   }
 
   void run(const RunContext& ctx) override {

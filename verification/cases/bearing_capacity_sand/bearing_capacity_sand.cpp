@@ -58,8 +58,7 @@ class BearingCapacitySand final : public Case {
     settle_time_ = chk.real("settle_time", io::Bounds::positive());
     settle_damping_ = chk.real("settle_damping", io::Bounds::positive());
     push_damping_ = chk.real("push_damping", io::Bounds::non_negative());
-    window_ = chk.reals("read_at", io::Bounds::positive());
-    if (window_.size() != 2 || !(window_[1] > window_[0])) chk.fail("read_at", "needs [s0/B, s1/B] with s1 > s0");
+    window_ = footing::read_window(chk);
     tol_ = chk.real("tolerance", io::Bounds::positive());
     geo_tol_ = chk.real("geostatic_tolerance", io::Bounds::positive());
     skip_layers_ = static_cast<int>(chk.integer("skip_layers", 0, 10));
@@ -68,25 +67,14 @@ class BearingCapacitySand final : public Case {
     std::vector<Real> psis;
     for (const auto& r : chk.tables("run")) psis.push_back(r.real("psi", io::Bounds::non_negative()));
     if (psis.empty()) chk.fail("run", "at least one [[check.run]] with psi is required");
-    const Real dx = tier.real("dx", io::Bounds::positive());
-    for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(psis.size()) - 1)))
-      runs_.push_back(make_run(psis[static_cast<std::size_t>(k)], dx));
-    if (runs_.empty()) tier.fail("runs", "at least one run is required");
-    for (const Real f : tier.reals("refinement", io::Bounds::positive())) {
-      if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
-      refinement_.push_back(make_run(runs_.front().psi, f));
-    }
-
+    const auto plan = footing::plan_runs(tier, psis);
+    for (const auto& [psi, dx] : plan.runs) runs_.push_back(make_run(psi, dx));
+    for (const auto& [psi, dx] : plan.refinement) refinement_.push_back(make_run(psi, dx));
+    const Real dx = runs_.front().dx;
     auto scene = io::build_scene<Dim>(config, dx);
     const auto& sim = *scene.sim;
-    if (sim.soils().size() != 1 || sim.boundaries().empty() || !sim.boundaries().back().record_force)
-      config.fail("boundary",
-                  "bearing_capacity_sand needs one [[soil]] set and the footing as the last [[boundary]], with "
-                  "record_force = true");
-    if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
-      config.fail("soil", "bearing_capacity_sand needs model = \"drucker_prager\"");
+    base_ = footing::check_footing_scene(config, sim, dx, B_, "bearing_capacity_sand");
     if (!(sim.gravity().norm() > 0.0)) config.fail("gravity", "N_gamma is the weight term: gravity must not be zero");
-    base_ = std::get<DruckerPrager>(sim.soils()[0].material).params();
     if (base_.c != 0.0) config.fail("soil", "1/2 gamma B N_gamma alone is the capacity of a cohesionless soil: c = 0");
     if (base_.phi_deg != kPhiOfTable)
       config.fail("soil", fmt::format("the exact and Terzaghi N_gamma held here are for phi = {} deg, not {} deg",
@@ -94,9 +82,6 @@ class BearingCapacitySand final : public Case {
     for (const auto& r : runs_)
       if (r.psi > base_.phi_deg)
         chk.fail("run", fmt::format("psi = {} deg exceeds phi = {} deg", r.psi, base_.phi_deg));
-    const Real width = footing::footing_width(sim, dx);
-    if (std::abs(width - B_) > 1e-9)
-      chk.fail("footing_width", fmt::format("the footing's bottom row spans {} m at dx = {} m, not B", width, dx));
     Real top = -1e300;
     for (const auto& x : sim.soils()[0].particles.x) top = std::max(top, x[1] + 0.5 * dx);
     if (std::abs(top - H_) > 1e-9)
