@@ -23,29 +23,26 @@ namespace sph::verify::footing {
 
 constexpr int Dim = 2;
 
+inline Real radians(Real deg) { return deg * std::numbers::pi / 180.0; }
+
 /// Reissner's N_q = e^(pi tan phi) tan^2(45 deg + phi/2), on which the textbook N_gamma formulas build.
 inline Real bearing_n_q(Real phi_deg) {
-  const Real phi = phi_deg * std::numbers::pi / 180.0;
-  const Real t = std::tan(0.25 * std::numbers::pi + 0.5 * phi);
-  return std::exp(std::numbers::pi * std::tan(phi)) * t * t;
+  const Real t = std::tan(radians(45.0 + 0.5 * phi_deg));
+  return std::exp(std::numbers::pi * std::tan(radians(phi_deg))) * t * t;
 }
 /// Meyerhof (1963): N_gamma = (N_q - 1) tan(1.4 phi).
-inline Real n_gamma_meyerhof(Real phi_deg) {
-  return (bearing_n_q(phi_deg) - 1.0) * std::tan(1.4 * phi_deg * std::numbers::pi / 180.0);
-}
+inline Real n_gamma_meyerhof(Real phi_deg) { return (bearing_n_q(phi_deg) - 1.0) * std::tan(radians(1.4 * phi_deg)); }
 /// Hansen (1970): N_gamma = 1.5 (N_q - 1) tan phi.
-inline Real n_gamma_hansen(Real phi_deg) {
-  return 1.5 * (bearing_n_q(phi_deg) - 1.0) * std::tan(phi_deg * std::numbers::pi / 180.0);
-}
+inline Real n_gamma_hansen(Real phi_deg) { return 1.5 * (bearing_n_q(phi_deg) - 1.0) * std::tan(radians(phi_deg)); }
 /// Vesic (1973): N_gamma = 2 (N_q + 1) tan phi.
-inline Real n_gamma_vesic(Real phi_deg) {
-  return 2.0 * (bearing_n_q(phi_deg) + 1.0) * std::tan(phi_deg * std::numbers::pi / 180.0);
-}
+inline Real n_gamma_vesic(Real phi_deg) { return 2.0 * (bearing_n_q(phi_deg) + 1.0) * std::tan(radians(phi_deg)); }
 
 struct Series {
   std::vector<Real> s, q;    ///< settlement [m] and footing pressure F_y / B [Pa]
   std::vector<Real> q_soil;  ///< mean -sigma_yy of the soil particles just below the footing (the paper's measure)
   std::string stopped;       ///< the solver's message if the state became invalid before the end (empty: it did not)
+
+  Real settlement_reached() const { return s.empty() ? 0.0 : s.back(); }
 };
 
 /// The runs of a tier: (value of the case's [[check.run]] key, dx) at the tier's dx for each index in `runs`,
@@ -72,26 +69,6 @@ inline std::vector<Real> read_window(const io::Config& chk) {
   auto w = chk.reals("read_at", io::Bounds::positive());
   if (w.size() != 2 || !(w[1] > w[0])) chk.fail("read_at", "needs [s0/B, s1/B] with s1 > s0");
   return w;
-}
-
-inline Real footing_width(const Simulation<Dim>& sim, Real dx);
-
-/// The shape every footing case needs: one Drucker-Prager [[soil]] set and the footing as the last
-/// [[boundary]] with record_force = true, whose bottom row spans [check] footing_width. Returns the soil's
-/// parameters.
-inline DruckerPragerParams check_footing_scene(const io::Config& config, const Simulation<Dim>& sim, Real dx, Real B,
-                                               const std::string& case_name) {
-  if (sim.soils().size() != 1 || sim.boundaries().empty() || !sim.boundaries().back().record_force)
-    config.fail("boundary", case_name +
-                                " needs one [[soil]] set and the footing as the last [[boundary]], with "
-                                "record_force = true");
-  if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
-    config.fail("soil", case_name + " needs model = \"drucker_prager\"");
-  const Real width = footing_width(sim, dx);
-  if (std::abs(width - B) > 1e-9)
-    config.table("check").fail("footing_width",
-                               fmt::format("the footing's bottom row spans {} m at dx = {} m, not B", width, dx));
-  return std::get<DruckerPrager>(sim.soils()[0].material).params();
 }
 
 /// Mean -sigma_yy of the soil particles within one spacing below the footing's base and under its width.
@@ -122,6 +99,24 @@ inline Real footing_width(const Simulation<Dim>& sim, Real dx) {
   int bottom = 0;
   for (const auto& x : f.x) bottom += std::abs(x[1] - ymin) < 1e-9 ? 1 : 0;
   return bottom * dx;
+}
+
+/// The shape every footing case needs: one Drucker-Prager [[soil]] set and the footing as the last
+/// [[boundary]] with record_force = true, whose bottom row spans [check] footing_width. Returns the soil's
+/// parameters.
+inline DruckerPragerParams check_footing_scene(const io::Config& config, const Simulation<Dim>& sim, Real dx, Real B,
+                                               const std::string& case_name) {
+  if (sim.soils().size() != 1 || sim.boundaries().empty() || !sim.boundaries().back().record_force)
+    config.fail("boundary", case_name +
+                                " needs one [[soil]] set and the footing as the last [[boundary]], with "
+                                "record_force = true");
+  if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
+    config.fail("soil", case_name + " needs model = \"drucker_prager\"");
+  const Real width = footing_width(sim, dx);
+  if (std::abs(width - B) > 1e-9)
+    config.table("check").fail("footing_width",
+                               fmt::format("the footing's bottom row spans {} m at dx = {} m, not B", width, dx));
+  return std::get<DruckerPrager>(sim.soils()[0].material).params();
 }
 
 /// Mean of `v` over the samples whose settlement lies in [w0 B, w1 B]; NaN if there are none.

@@ -10,7 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from footing_csv import field, rows  # noqa: E402
+from footing_csv import draw_particles, field, rows  # noqa: E402
 
 NC = 2.0 + math.pi
 
@@ -76,24 +76,15 @@ def main(out):
     for path in sorted(glob.glob(os.path.join(out, "particles_*.csv"))):
         head, d = rows(path)
         B = field(head, "B", "m")
-        soil = [r for r in d if r["set"] == "soil"]
-        foot = [r for r in d if r["set"] == "footing"]
         fig, ax = plt.subplots(figsize=(7, 6))
-        sc = ax.scatter([float(r["x_m"]) for r in soil], [float(r["y_m"]) for r in soil],
-                        c=[float(r["plastic_shear_strain"]) for r in soil], s=4, cmap="jet", vmin=0, vmax=0.2,
-                        rasterized=True)
-        ax.scatter([float(r["x_m"]) for r in foot], [float(r["y_m"]) for r in foot], s=6, c="k", marker="s")
+        foot = draw_particles(fig, ax, d, 4)
         xc = sum(float(r["x_m"]) for r in foot) / len(foot)
         dx = field(head, "dx", "m")
         ys = min(float(r["y_m"]) for r in foot) - dx / 2  # the footing's base
         for pts in prandtl_outline(xc, ys, B):
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "m-", lw=1.2)
-        fig.colorbar(sc, ax=ax, label=r"accumulated plastic shear strain $\varepsilon_p^s$")
-        ax.set_aspect("equal")
         ax.set_xlim(xc - 2.5 * B, xc + 2.5 * B)  # the mechanism reaches B beyond each edge, B/sqrt(2) deep
         ax.set_ylim(ys - 1.5 * B, ys + 0.5 * B)
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
         ax.set_title(head.strip("# \n"), fontsize=8)
         ax.text(0.01, 0.01, "magenta: Prandtl's mechanism", transform=ax.transAxes, fontsize=7, color="k")
         fig.tight_layout()

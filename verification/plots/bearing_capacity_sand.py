@@ -10,7 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from footing_csv import field, rows  # noqa: E402
+from footing_csv import draw_particles, field, rows  # noqa: E402
 
 
 def textbook(phi_deg):
@@ -57,19 +57,8 @@ def main(out):
 
     for path in sorted(glob.glob(os.path.join(out, "particles_*.csv"))):
         head, d = rows(path)
-        B = field(head, "B", "m")
-        dx = field(head, "dx", "m")
-        soil = [r for r in d if r["set"] == "soil"]
-        foot = [r for r in d if r["set"] == "footing"]
         fig, ax = plt.subplots(figsize=(9, 3.8))
-        sc = ax.scatter([float(r["x_m"]) for r in soil], [float(r["y_m"]) for r in soil],
-                        c=[float(r["plastic_shear_strain"]) for r in soil], s=6, cmap="jet", vmin=0, vmax=0.2,
-                        rasterized=True)
-        ax.scatter([float(r["x_m"]) for r in foot], [float(r["y_m"]) for r in foot], s=8, c="k", marker="s")
-        fig.colorbar(sc, ax=ax, label=r"accumulated plastic shear strain $\varepsilon_p^s$")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x [m]")
-        ax.set_ylabel("y [m]")
+        draw_particles(fig, ax, d, 6)
         ax.set_title(head.strip("# \n"), fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, os.path.basename(path)[:-4] + ".png"), dpi=120)

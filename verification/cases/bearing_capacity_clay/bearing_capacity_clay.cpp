@@ -24,7 +24,8 @@ struct Run {
   Real c = 0.0, dx = 0.0;
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Index particles = 0;
-  std::string stopped;  ///< the solver's message if the push stopped early (empty: it reached the end)
+  std::string stopped;    ///< the solver's message if the push stopped early (empty: it reached the end)
+  Real stopped_at = 0.0;  ///< settlement reached [m]
 };
 
 Run make_run(Real c, Real dx) {
@@ -72,8 +73,8 @@ class BearingCapacityClay final : public Case {
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
         if (!run.stopped.empty())
-          checks.info(fmt::format("run stopped early, c = {} kPa, dx = {} m", run.c / 1e3, run.dx), 0.0, "-",
-                      run.stopped);
+          checks.info(fmt::format("run stopped early, c = {} kPa, dx = {} m", run.c / 1e3, run.dx), run.stopped_at / B_,
+                      "s/B", run.stopped);
     for (const auto& r : runs_)
       checks.info(fmt::format("q_u / c, c = {} kPa", r.c / 1e3), r.q_u / r.c, "-",
                   fmt::format("Prandtl 5.142; {} particles; the soil's -sigma_yy just below the footing (the "
@@ -124,6 +125,7 @@ class BearingCapacityClay final : public Case {
                                    r.dx, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
         });
     r.stopped = series.stopped;
+    r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, r.c,

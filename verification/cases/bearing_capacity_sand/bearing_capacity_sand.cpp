@@ -209,17 +209,16 @@ class BearingCapacitySand final : public Case {
     const auto x0 = soil.particles.x;
     const std::string header =
         fmt::format("bearing capacity, phi = {} deg, psi = {} deg, E = {} Pa", params.phi_deg, r.psi, params.E);
-    auto progress = [&](Real t0, Real t1, const char* phase) {
-      return [&ctx, k, total, t0, t1, phase, &r](const ProgressInfo& pi) {
-        const Real part = (pi.time - t0) / (t1 - t0);
-        ctx.progress((static_cast<double>(k) + part) / static_cast<double>(total),
+    const Real end = scene.output.end_time;
+    auto progress = [&](const char* phase) {
+      return [&ctx, k, total, end, phase, &r](const ProgressInfo& pi) {
+        ctx.progress((static_cast<double>(k) + pi.time / end) / static_cast<double>(total),
                      fmt::format("psi = {}, dx = {} m, {}: t = {:.3f} / {} s, {:.0f} steps/s, ETA {:.0f} s", r.psi,
-                                 r.dx, phase, pi.time, t1, pi.steps_per_second, pi.eta_seconds));
+                                 r.dx, phase, pi.time, end, pi.steps_per_second, pi.eta_seconds));
       };
     };
     std::vector<Observer<Dim>> none;
-    const Real end = scene.output.end_time;
-    run_until<Dim>(sim, settle_time_, none, progress(0.0, end, "settling"));
+    run_until<Dim>(sim, settle_time_, none, progress("settling"));
     r.geostatic_error = geostatic_error(soil.particles, x0, r.dx);
 
     soil.damping = push_damping_;
@@ -227,13 +226,14 @@ class BearingCapacitySand final : public Case {
     const Real t0 = sim.time();
     const auto snap = ctx.out_dir / fmt::format("particles_{}.csv", k);  // every run: one may stop early
     const auto series = footing::push(sim, t0, end, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_,
-                                      header, progress(0.0, end, "pushing"));
+                                      header, progress("pushing"));
     r.stopped = series.stopped;
-    r.stopped_at = series.s.empty() ? 0.0 : series.s.back();
+    r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
-    footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, 0.5 * gamma_ * B_,
-                          header + fmt::format(", dx = {} m, q per unit N_gamma = {} Pa", r.dx, 0.5 * gamma_ * B_));
+    const Real unit = 0.5 * gamma_ * B_;  // q per unit N_gamma
+    footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, unit,
+                          header + fmt::format(", dx = {} m, q per unit N_gamma = {} Pa", r.dx, unit));
   }
 
   std::optional<io::Config> config_;

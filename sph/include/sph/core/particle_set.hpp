@@ -26,7 +26,6 @@ class ParticleSet {
       : name_(std::move(name)), kind_(kind) {}
 
   const std::string& name() const { return name_; }
-  ParticleKind kind() const { return kind_; }
   bool has_stress() const { return kind_ != ParticleKind::fluid; }
   bool has_wall_fields() const { return kind_ == ParticleKind::all || kind_ == ParticleKind::boundary; }
   Index size() const { return static_cast<Index>(x.size()); }
