@@ -188,6 +188,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     set.velocity = vec<Dim>(bc, "velocity");
     set.record_force = bc.boolean("record_force");
     if (bc.has("permeable")) set.permeable = bc.boolean("permeable");
+    if (bc.has("one_sided")) set.one_sided = bc.boolean("one_sided");
     if (bc.has("soil_stress"))
       set.soil_stress = bc.choice("soil_stress", {"extrapolated", "mirrored"}) == "mirrored" ? WallStress::mirrored
                                                                                              : WallStress::extrapolated;

@@ -76,6 +76,7 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
                           f.particles.name()));
   }
   for (const auto& f : soils_) {
+    if (f.fixed) continue;  // a held skeleton's stress is frozen: no wave crosses it
     const Real c = f.sound_speed();
     tighten(lim, fac.cfl * h_ / (c + vmax), "CFL",
             fmt::format("{} * h / (c + max|v|) with h = {} m, c = sqrt((K + 4G/3)/rho0) = {} m/s, max|v| = {} m/s ({})",
@@ -129,6 +130,14 @@ void Simulation<Dim>::initialise() {
 }
 
 template <int Dim>
+void Simulation<Dim>::set_time_step(Real dt) {
+  if (!(dt > 0.0)) throw std::invalid_argument(fmt::format("time step must be > 0, got {}", dt));
+  if (initialised_) throw std::invalid_argument("the time step can only be set before initialise()");
+  time_control_.dt = dt;
+  dt_ = dt;
+}
+
+template <int Dim>
 bool Simulation<Dim>::has_coupling() const {
   if (fluids_.empty()) return false;
   return std::any_of(soils_.begin(), soils_.end(), [](const auto& f) { return f.seepage.enabled(); });
@@ -160,6 +169,27 @@ void Simulation<Dim>::fluid_pressure() {
       for_each_particle(p.size(), [&](Index i) { p.pressure[i] = f.water.pressure(p.rho[i] / f.porosity_of(i)); });
   }
 }
+
+namespace {
+
+/// Removes the pairs (i, j) of a neighbour list for which keep(i, j) is false; rows keep their order.
+template <class Keep>
+void keep_pairs(NeighborList& nl, Keep&& keep) {
+  auto& offsets = nl.mutable_offsets();
+  auto& ids = nl.mutable_ids();
+  Index out = 0;
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i) {
+    const Index begin = offsets[i], end = offsets[i + 1];
+    offsets[i] = out;
+    for (Index k = begin; k < end; ++k)
+      if (keep(static_cast<Index>(i), ids[static_cast<std::size_t>(k)]))
+        ids[static_cast<std::size_t>(out++)] = ids[static_cast<std::size_t>(k)];
+  }
+  if (!offsets.empty()) offsets.back() = out;
+  ids.resize(static_cast<std::size_t>(out));
+}
+
+}  // namespace
 
 template <int Dim>
 void Simulation<Dim>::build_neighbors() {
@@ -202,6 +232,23 @@ void Simulation<Dim>::build_neighbors() {
   if (coupled_) {
     lists(fluids_, soil_cells_, fs_, none);
     lists(soils_, fluid_cells_, sf_, none);
+  }
+  // A one-sided boundary extrapolates each particle's pressure, velocity and stress only from the particles its
+  // normal faces (the wall-to-particle lists); the particles still see every particle of it (the particle-to-wall
+  // lists are whole), so that a particle pushed into a thin structure is pushed back out.
+  for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+    if (!boundaries_[b].one_sided) continue;
+    const auto& w = boundaries_[b].particles;
+    // Particle x faces wall particle k when it lies on the side of k's normal.
+    auto faces = [&](const Vec<Dim>& x, Index k) { return domain_.displacement(x, w.x[k]).dot(w.normal[k]) > 0.0; };
+    for (std::size_t s = 0; s < fluids_.size(); ++s) {
+      const auto& f = fluids_[s].particles;
+      keep_pairs(bf_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
+    }
+    for (std::size_t s = 0; s < soils_.size(); ++s) {
+      const auto& f = soils_[s].particles;
+      keep_pairs(bs_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
+    }
   }
 }
 

@@ -140,7 +140,8 @@ TEST(RunCase, UnknownKeyInACaseFileIsAnError) {
 
 // Every case file of the verification suite runs with `sph run`: a tier's keys other than dx belong to the harness.
 TEST(RunCase, VerificationCaseFilesRun) {
-  for (const char* name : {"column_collapse", "falling_head", "bearing_capacity_clay", "simple_shear", "dam_break"}) {
+  for (const char* name : {"column_collapse", "falling_head", "bearing_capacity_clay", "simple_shear", "dam_break",
+                           "sheet_pile_seepage"}) {
     TempDir dir(std::string("sph_test_run_case_") + name);
     const fs::path file = fs::path(SPH_SOURCE_DIR) / "verification" / "cases" / name / "case.toml";
     sph::io::RunOptions opt;

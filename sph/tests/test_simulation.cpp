@@ -341,6 +341,82 @@ TEST(SoilSimulation, MirroredWallShowsTheSoilItsOwnStress) {
   EXPECT_GT(extrapolated->boundaries()[1].force.norm(), 0.0);
 }
 
+// Two water columns at rest, levels 0.20 and 0.10 m, on either side of a wall two particles thick (a sheet
+// pile); `one_sided` is spliced into the pile's [[boundary]] table.
+std::string thin_wall(const std::string& one_sided) {
+  std::string text = kScene;
+  const auto cut = text.find("[[fluid]]");
+  text = text.substr(0, cut);
+  auto water = [](const char* name, double level, const char* box) {
+    return std::string("[[fluid]]\nname = \"") + name +
+           "\"\nrho0 = 1000.0\nc0 = 20.0\neos = \"tait\"\nnu = 0.0\nalpha = 0.0\nbeta = 0.0\nxsph = 0.0\n"
+           "hydrostatic_level = " +
+           std::to_string(level) + "\n[[fluid.block]]\nbox = " + box + "\n";
+  };
+  text += water("left", 0.20, "[0.0, 0.0, 0.10, 0.20]");
+  text += water("right", 0.10, "[0.12, 0.0, 0.30, 0.10]");
+  text += R"([[boundary]]
+name = "tank"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = false
+[[boundary.wall]]
+box = [0.0, 0.0, 0.3, 0.0]
+pad = [3, 3, 3, 0]
+normal = [0.0, 1.0]
+[[boundary.wall]]
+box = [0.0, 0.0, 0.0, 0.3]
+pad = [3, 0, 0, 0]
+normal = [1.0, 0.0]
+[[boundary.wall]]
+box = [0.3, 0.0, 0.3, 0.3]
+pad = [0, 0, 3, 0]
+normal = [-1.0, 0.0]
+[[boundary]]
+name = "pile"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = true
+)" + one_sided +
+          R"(
+[[boundary.wall]]
+box = [0.10, 0.0, 0.11, 0.3]
+pad = [0, 0, 0, 0]
+normal = [-1.0, 0.0]
+[[boundary.wall]]
+box = [0.11, 0.0, 0.12, 0.3]
+pad = [0, 0, 0, 0]
+normal = [1.0, 0.0]
+)";
+  return text;
+}
+
+TEST(Simulation, OneSidedWallShowsEachFaceItsOwnSidesPressure) {
+  auto one = make(thin_wall("one_sided = true"));
+  auto two = make(thin_wall(""));
+  one->step();
+  two->step();
+  // Each face should carry the hydrostatic pressure of the water it faces (Adami's extrapolation from one side),
+  // rho g (level - y), compared over its wetted height away from the base and the surface.
+  auto worst = [](const Simulation<2>& sim) {
+    const auto& w = sim.boundaries()[1].particles;
+    double err = 0.0;
+    for (Index i = 0; i < w.size(); ++i) {
+      const double level = w.normal[i][0] < 0.0 ? 0.20 : 0.10;
+      const double y = w.x[i][1];
+      if (y < 0.03 || y > level - 0.03) continue;
+      err = std::max(err, std::abs(w.pressure[i] / (1000.0 * 9.81 * (level - y)) - 1.0));
+    }
+    return err;
+  };
+  // Measured: 3e-5 one-sided (the extrapolation is exact for a hydrostatic field), 0.043 without.
+  EXPECT_LT(worst(*one), 1e-3);
+  EXPECT_GT(worst(*two), 0.02) << "without one_sided the faces should mix the two sides' pressures";
+  // The pile holds back the difference of the two hydrostatic thrusts, rho g (0.2^2 - 0.1^2) / 2 = 147 N/m.
+  // The first step's force is sampled from the particle pressures; it is checked to 15 % (two layers of wall).
+  EXPECT_NEAR(one->boundaries()[1].force[0], 147.15, 0.15 * 147.15);  // pushed towards +x, the low side
+}
+
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
   const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
   std::filesystem::create_directories(dir);

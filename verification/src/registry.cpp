@@ -37,6 +37,10 @@ const std::vector<CaseInfo>& registered_cases() {
       {"falling_head",
        "Falling-head permeability test (paper 5.3): soil-water coupling against Darcy's law for three permeabilities",
        make_falling_head},
+      {"sheet_pile_seepage",
+       "Seepage under a sheet pile (paper 6.2), skeleton held: discharge and prism gradient against an independent "
+       "steady-seepage solution",
+       make_sheet_pile_seepage},
   };
   return cases;
 }

@@ -126,6 +126,11 @@ struct BoundarySet {
   bool record_force = false;
   /// Water passes through (a screen that holds only the soil, e.g. the porous plate under a permeameter sample).
   bool permeable = false;
+  /// A thin structure with water or soil on both faces (a sheet pile): each wall particle extrapolates pressure,
+  /// velocity and stress only from the particles on the side its normal points to (Adami et al. 2012 assume one
+  /// side per wall particle), so each face carries its own side's values. The particles still interact with
+  /// every wall particle: a particle that strays into the structure is pushed back out.
+  bool one_sided = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
   std::vector<Vec<Dim>> soil_vbc;    ///< velocity shown to the soil (no-slip or free-slip extrapolation)
@@ -161,6 +166,10 @@ class Simulation {
   /// puts back the state before that step, so that the caller can checkpoint it.
   void step();
   void restore_last_good();
+
+  /// Replace the case file's fixed (or first) time step; call before `initialise()`, which checks it against the
+  /// stability limits. Throws std::invalid_argument unless dt > 0 or once initialised.
+  void set_time_step(Real dt);
 
   /// The smallest stability limit for the current state.
   TimeStepLimit stable_dt() const;

@@ -1,0 +1,140 @@
+"""Figures of sheet_pile_seepage: the arrangement (paper Fig. 19), the SPH total head against the independent
+steady-seepage solution's contours, the pore water's Darcy velocity (Fig. 21), and Q / (k h) and i / h
+against time with the reference values."""
+import csv
+import glob
+import os
+import re
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.tri as mtri  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def table(path):
+    with open(path) as f:
+        head = f.readline()
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return head, rows
+
+
+def col(rows, key):
+    return np.array([float(r[key]) for r in rows])
+
+
+def draw_arrangement(ax, rows, title):
+    styles = {"soil": ("saddlebrown", "s", 6), "water": ("tab:blue", "o", 3), "wall": ("0.4", "s", 3),
+              "pile": ("k", "s", 6)}
+    for name, (c, m, s) in styles.items():
+        sel = [r for r in rows if r["set"] == name]
+        if sel:
+            ax.scatter(col(sel, "x_m"), col(sel, "y_m"), s=s, c=c, marker=m, label=name, alpha=0.7 if
+                       name == "water" else 1.0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=4)
+
+
+def main(out):
+    paths = sorted(glob.glob(os.path.join(out, "series_*.csv")))
+    if not paths:
+        return
+    runs = [table(p) for p in paths]
+    head = runs[0][0]
+    ref_q = float(re.search(r"Q/\(kh\) = ([0-9.eE+-]+)", head).group(1))
+    ref_i = float(re.search(r"i/h = ([0-9.eE+-]+)", head).group(1))
+    last = len(paths) - 1  # the finest level
+
+    start = os.path.join(out, "particles_start_0.csv")
+    if os.path.exists(start):
+        _, rows = table(start)
+        fig, ax = plt.subplots(figsize=(10, 4.6))
+        draw_arrangement(ax, rows, "arrangement at t = 0 (paper Fig. 19): soil held fixed, water at rest")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "sheet_pile_arrangement.png"), dpi=120)
+        plt.close(fig)
+
+    head_line, rows = table(os.path.join(out, f"particles_{last}.csv"))
+    dx = float(re.search(r"dx = ([0-9.eE+-]+) m", runs[last][0]).group(1))
+    h = float(re.search(r"h = ([0-9.eE+-]+) m", head_line).group(1))
+    water = [r for r in rows if r["set"] == "water" and float(r["porosity"]) < 0.999]
+    pile = [r for r in rows if r["set"] == "pile"]
+    _, ref = table(os.path.join(out, "reference_head.csv"))
+    rx, ry, rh = col(ref, "x_m"), col(ref, "y_m"), col(ref, "head_per_h")
+    xs, ys = np.unique(rx), np.unique(ry)
+    grid = np.full((len(ys), len(xs)), np.nan)
+    grid[np.searchsorted(ys, ry), np.searchsorted(xs, rx)] = rh
+    levels = np.linspace(0.05, 0.95, 10)
+
+    fig, ax = plt.subplots(figsize=(10, 4))
+    wx, wy = col(water, "x_m"), col(water, "y_m")
+    wh = col(water, "head_m") / h
+    inside = wy < 0.16
+    tri = mtri.Triangulation(wx[inside], wy[inside])
+    # drop triangles that span the pile (the pile's faces at x = 0.28 and 0.30 above its tip)
+    cx = wx[inside][tri.triangles].mean(axis=1)
+    cy = wy[inside][tri.triangles].mean(axis=1)
+    span = np.ptp(wx[inside][tri.triangles], axis=1)
+    tri.set_mask(((cx > 0.28 - dx / 2) & (cx < 0.30 + dx / 2) & (cy > 0.13 - dx / 2)) | (span > 3 * dx))
+    cs = ax.tricontourf(tri, wh[inside], levels=np.linspace(0, 1, 21), cmap="viridis", extend="both")
+    fig.colorbar(cs, ax=ax, label="SPH total head / h")
+    ax.contour(xs, ys, grid, levels=levels, colors="w", linewidths=1.0)
+    ax.plot([], [], "w-", label="independent steady solution (head / h = 0.05 ... 0.95)")
+    if pile:
+        ax.scatter(col(pile, "x_m"), col(pile, "y_m"), s=6, c="k", marker="s", label="pile")
+    ax.set_ylim(0, 0.17)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"total head in the soil at the end, dx = {dx} m: SPH (colour) and reference (white lines)")
+    ax.legend(fontsize=8, loc="lower left", facecolor="0.7")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sheet_pile_head.png"), dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(10, 4))
+    n = col(water, "porosity")
+    qx, qy = n * col(water, "vx_m_per_s"), n * col(water, "vy_m_per_s")
+    q = np.hypot(qx, qy)
+    q_safe = np.where(q > 0, q, 1.0)
+    # arrows of one length (the direction), coloured by the speed on a log scale: the tip's speed is singular
+    qv = ax.quiver(wx, wy, qx / q_safe, qy / q_safe, np.log10(np.maximum(q, 1e-7)), cmap="plasma",
+                   scale_units="xy", angles="xy", scale=1.0 / (0.8 * dx), width=0.002)
+    fig.colorbar(qv, ax=ax, label="log10 |n (v_w - v_s)| [m/s]")
+    if pile:
+        ax.scatter(col(pile, "x_m"), col(pile, "y_m"), s=6, c="k", marker="s")
+    ax.set_ylim(0, 0.17)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"direction of the Darcy velocity at the end, dx = {dx} m (paper Fig. 21)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sheet_pile_velocity.png"), dpi=120)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    for head_k, series in runs:
+        t = col(series, "t_s")
+        keep = t > 0
+        lab = "dx = " + re.search(r"dx = ([0-9.eE+-]+) m", head_k).group(1) + " m"
+        a1.plot(t[keep], col(series, "Q_over_kh")[keep], ".-", ms=3, label="SPH under the pile, " + lab)
+        a2.plot(t[keep], col(series, "i_over_h_per_m")[keep], ".-", ms=3, label="SPH in the prism, " + lab)
+    for ax, ref_v, unit, name in ((a1, ref_q, "", "Q / (k h)"), (a2, ref_i, " 1/m", "i / h [1/m]")):
+        ax.axhline(ref_v, color="k", ls="--", label=f"reference {ref_v:.4g}{unit}")
+        ax.axhspan(0.9 * ref_v, 1.1 * ref_v, color="0.88", label="±10 %")
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(name)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "sheet_pile_series.png"), dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
