@@ -126,6 +126,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
       const auto pc = sc.table("seepage");
       set.seepage =
           Seepage::make(pc.real("porosity", Bounds::open(0.0, 1.0)), pc.real("permeability", Bounds::positive()));
+      set.seepage.semi_implicit = pc.choice_or("drag", {"explicit", "semi_implicit"}, "explicit") == "semi_implicit";
     }
     if (sc.has("artificial_stress")) {
       const auto ac = sc.table("artificial_stress");

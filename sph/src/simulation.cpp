@@ -87,10 +87,16 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
     for (const auto& f : soils_) {
       if (!f.seepage.enabled()) continue;
       const Real n = f.seepage.porosity, rho_w = fluids_.front().water.rho0();
-      const Real rate = f.seepage.drag_rate(n, g) * (1.0 + n * rho_w / f.rho0);
-      tighten(lim, 2.0 / rate, "drag",
-              fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
-                          n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
+      const Real mu = n * rho_w / f.rho0;  // water-to-soil mass ratio of the mixture
+      if (!f.seepage.semi_implicit) {
+        const Real rate = f.seepage.drag_rate(n, g) * (1.0 + mu);
+        tighten(lim, 2.0 / rate, "drag",
+                fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
+                            n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
+      } else if (mu > 1.0 && !f.fixed)
+        tighten(lim, 2.0 / (f.seepage.drag_rate(n, g) * (mu - 1.0)), "semi-implicit drag",
+                fmt::format("2 / ((n g / k)(n rho_w / rho_s - 1)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
+                            n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
     }
   if (g > 0.0)
     tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
@@ -400,18 +406,28 @@ void Simulation<Dim>::fluid_forces() {
             if (coupled_) {  // Darcy drag, w_as = (theta_a / S_a) V_s W_as (physics/seepage.hpp)
               const auto iu = static_cast<std::size_t>(i);
               Vec<Dim> drag = Vec<Dim>::Zero();
+              Real implicit_rate = 0.0;  // Lambda_a of the soils with the semi-implicit drag
               for (std::size_t s = 0; s < soils_.size(); ++s) {
                 const auto& S = soils_[s];
                 if (!S.seepage.enabled()) continue;
                 const auto& q = S.particles;
                 const Real c = F.drag_scale[iu] * S.seepage.drag_rate(ni, g);
+                Real sum_w = 0.0;
                 for_each_neighbor(fs_[a][s], i, [&](Index j) {
                   const Real w_as = q.mass[j] / q.rho[j] * W.W(domain_.displacement(xi, q.x[j]).norm());
                   drag -= (c * w_as) * (vi - q.v[j]);
+                  sum_w += w_as;
                 });
+                if (S.seepage.semi_implicit) implicit_rate += c * sum_w;
               }
-              F.drag[iu] = drag;
-              acc += drag;
+              if (implicit_rate > 0.0) {
+                const Vec<Dim> total = (acc + drag) / (1.0 + dt_ * implicit_rate);
+                F.drag[iu] = total - acc;
+                acc = total;
+              } else {
+                F.drag[iu] = drag;
+                acc += drag;
+              }
             }
             p.dvdt[i] = acc;
           });
@@ -749,7 +765,9 @@ Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
       // V_s W.
       const Real c = F.drag_scale[ju] * S.seepage.drag_rate(F.porosity[ju], g);
       const Real w_as = p.mass[i] / p.rho[i] * W.W(r);
-      drag += (q.mass[j] * c * w_as / p.mass[i]) * (q.v[j] - p.v[i]);
+      // Semi-implicit: with the water's velocity at the end of the step (its dvdt is already final).
+      const Vec<Dim> v_w = S.seepage.semi_implicit ? Vec<Dim>(q.v[j] + dt_ * q.dvdt[j]) : q.v[j];
+      drag += (q.mass[j] * c * w_as / p.mass[i]) * (v_w - p.v[i]);
     });
   }
   for (std::size_t b = 0; b < boundaries_.size(); ++b) {

@@ -156,11 +156,73 @@ TEST(Seepage, NeedsGravityAndAStableDragStep) {
               testing::ThrowsMessage<std::invalid_argument>(HasSubstr("drag limit")));
 }
 
+// The periodic scene with permeability k and the drag update `drag` ("explicit" or "semi_implicit").
+std::string with_drag(const std::string& soil_extra, const std::string& k, const std::string& drag) {
+  std::string text = periodic_scene(soil_extra);
+  text.replace(text.find("permeability = 0.01"), 19, "permeability = " + k + "\ndrag = \"" + drag + "\"");
+  return text;
+}
+
+// k = 2e-5 m/s: the drag relaxes in k / (n g) = 5.1 us, a quarter of the step (2e-5 s); the explicit limit is
+// 2 / ((n g / k)(1 + n rho_w / rho_s)) = 8.2 us.
+TEST(Seepage, SemiImplicitDragIsDarcyAboveTheExplicitLimit) {
+  auto config = sph::io::Config::parse(with_drag("fixed = true", "2e-5", "explicit"), "scene.toml");
+  auto scene = sph::io::build_scene<2>(config, 0.01);
+  EXPECT_THAT([&] { scene.sim->initialise(); }, testing::ThrowsMessage<std::invalid_argument>(HasSubstr("drag limit")));
+
+  auto sim = make(with_drag("fixed = true", "2e-5", "semi_implicit"));
+  for (int s = 0; s < 100; ++s) sim->step();
+  const auto& f = sim->fluids()[0];
+  Real q = 0.0;
+  for (Index i = 0; i < f.particles.size(); ++i)
+    q += f.porosity[static_cast<std::size_t>(i)] * f.particles.v[i].y() / static_cast<Real>(f.particles.size());
+  EXPECT_NEAR(-q, 2e-5, 1e-9);  // Darcy, q = k i with i = 1 (gravity alone drives it)
+}
+
+TEST(Seepage, SemiImplicitDragObeysNewtonsThirdLawAndDampsTheRelativeVelocity) {
+  // A free skeleton (mass ratio n rho_w / rho_s = 0.25: stable at any step) and water moving against it.
+  auto sim = make(with_drag("", "2e-5", "semi_implicit"));
+  auto& w = sim->fluids()[0].particles;
+  auto& s = sim->soils()[0].particles;
+  for (Index i = 0; i < w.size(); ++i) {
+    w.x[i] = sim->domain().wrap(w.x[i] + Vec<2>(0.002 * std::sin(1.7 * i), 0.002 * std::cos(2.3 * i)));
+    w.v[i] = Vec<2>(0.01 * std::sin(0.9 * i), -0.02 + 0.005 * std::cos(1.1 * i));
+  }
+  for (Index i = 0; i < s.size(); ++i) s.v[i] = Vec<2>(0.003 * std::cos(0.7 * i), 0.004 * std::sin(1.3 * i));
+  auto relative = [&] {  // mean |v_w - v_s| through the momentum of each set
+    Vec<2> mw = Vec<2>::Zero(), ms = Vec<2>::Zero();
+    Real Mw = 0, Ms = 0;
+    for (Index i = 0; i < w.size(); ++i) mw += w.mass[i] * w.v[i], Mw += w.mass[i];
+    for (Index i = 0; i < s.size(); ++i) ms += s.mass[i] * s.v[i], Ms += s.mass[i];
+    return (mw / Mw - ms / Ms).norm();
+  };
+  const Real r0 = relative();
+  sim->step();
+  Vec<2> on_water = Vec<2>::Zero(), on_soil = Vec<2>::Zero();
+  Real scale = 0.0;
+  const auto& fw = sim->fluids()[0];
+  const auto& fs = sim->soils()[0];
+  for (Index i = 0; i < w.size(); ++i) {
+    on_water += w.mass[i] * fw.drag[static_cast<std::size_t>(i)];
+    scale += w.mass[i] * fw.drag[static_cast<std::size_t>(i)].norm();
+  }
+  for (Index i = 0; i < s.size(); ++i) on_soil += s.mass[i] * fs.drag[static_cast<std::size_t>(i)];
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT((on_water + on_soil).norm(), 1e-12 * scale);
+  for (int k = 0; k < 50; ++k) sim->step();
+  // Explicit drag at dt = 3.9 relaxation times would grow the relative velocity by |1 - 4.9| per step; here it
+  // falls to 1 % of its start (measured 0.0098 r0; what remains is driven by the disordered water's pressure).
+  EXPECT_LT(relative(), 0.05 * r0);
+}
+
 TEST(Seepage, BadParametersNameTheKey) {
   std::string text = periodic_scene("");
   text.replace(text.find("porosity = 0.4"), 14, "porosity = 1.2");
   EXPECT_THAT([&] { sph::io::build_scene<2>(sph::io::Config::parse(text, "scene.toml"), 0.01); },
               testing::ThrowsMessage<sph::io::CaseFileError>(HasSubstr("porosity")));
+  EXPECT_THAT(
+      [&] { sph::io::build_scene<2>(sph::io::Config::parse(with_drag("", "0.01", "implicit"), "s.toml"), 0.01); },
+      testing::ThrowsMessage<sph::io::CaseFileError>(HasSubstr("drag")));
 }
 
 }  // namespace

@@ -135,6 +135,82 @@ def main(out):
     fig.savefig(os.path.join(out, "sheet_pile_series.png"), dpi=120)
     plt.close(fig)
 
+    for k, path in enumerate(sorted(glob.glob(os.path.join(out, "heave_*.csv")))):
+        coupled(out, path, path[path.rindex("_") + 1:-4])
+
+
+def coupled(out, path, k):
+    """The coupled run k: surface rise against time, the soil at the snapshot times (paper Fig. 20), and at the
+    end the soil coloured by plastic shear strain (Fig. 22) and the water's velocity (Fig. 21)."""
+    head, rows = table(path)
+    tag = head.lstrip("# ").split(", dx")[0]
+    dx = float(re.search(r"dx = ([0-9.eE+-]+) m", head).group(1))
+    t = col(rows, "t_s")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(t, col(rows, "rise_near_m") / dx, label="largest rise within D of the pile")
+    ax.plot(t, col(rows, "rise_far_m") / dx, label="largest rise beyond 3D")
+    ax.plot(t, col(rows, "rise_upstream_m") / dx, label="mean rise upstream")
+    ax.axhline(1.0, color="k", ls="--", lw=0.8, label="dx (heave criterion)")
+    ax.axhline(0.2, color="k", ls=":", lw=0.8, label="0.2 dx (control criterion)")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("surface rise / dx")
+    ax.set_title(tag)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, f"sheet_pile_coupled_{k}_rise.png"), dpi=120)
+    plt.close(fig)
+
+    snaps = sorted(glob.glob(os.path.join(out, f"coupled_{k}_t*.csv")))
+    if snaps:
+        fig, axes = plt.subplots(len(snaps), 1, figsize=(8, 1.9 * len(snaps)), squeeze=False)
+        for ax, sp in zip(axes[:, 0], snaps):
+            sh, srows = table(sp)
+            soil = [r for r in srows if r["set"] == "soil"]
+            pile = [r for r in srows if r["set"] == "pile"]
+            ax.scatter(col(soil, "x_m"), col(soil, "y_m"), s=5, c=col(soil, "plastic_strain"), cmap="magma_r",
+                       vmin=0, marker="s")
+            ax.scatter(col(pile, "x_m"), col(pile, "y_m"), s=5, c="k", marker="s")
+            ax.axhline(0.16, color="0.5", lw=0.6)
+            ax.set_xlim(0.1, 0.5)
+            ax.set_ylim(0.05, 0.22)
+            ax.set_aspect("equal")
+            ax.set_title(re.search(r"t = ([0-9.eE+-]+) s", sh).group(0), fontsize=9)
+        axes[-1, 0].set_xlabel("x [m]")
+        fig.suptitle(tag + ": soil near the pile (grey line: initial surface)", fontsize=10)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"sheet_pile_coupled_{k}_heave.png"), dpi=120)
+        plt.close(fig)
+
+    end = os.path.join(out, f"coupled_{k}_end.csv")
+    if os.path.exists(end):
+        _, erows = table(end)
+        soil = [r for r in erows if r["set"] == "soil"]
+        water = [r for r in erows if r["set"] == "water"]
+        pile = [r for r in erows if r["set"] == "pile"]
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7))
+        sc = a1.scatter(col(soil, "x_m"), col(soil, "y_m"), s=8, c=col(soil, "plastic_strain"), cmap="magma_r",
+                        vmin=0, marker="s")
+        fig.colorbar(sc, ax=a1, label="accumulated plastic shear strain")
+        a1.set_title(tag + ": soil at the end (paper Fig. 22)", fontsize=10)
+        wx, wy = col(water, "x_m"), col(water, "y_m")
+        vx, vy = col(water, "vx_m_per_s"), col(water, "vy_m_per_s")
+        v = np.hypot(vx, vy)
+        v_safe = np.where(v > 0, v, 1.0)
+        qv = a2.quiver(wx, wy, vx / v_safe, vy / v_safe, np.log10(np.maximum(v, 1e-7)), cmap="plasma",
+                       scale_units="xy", angles="xy", scale=1.0 / (0.8 * dx), width=0.0015)
+        fig.colorbar(qv, ax=a2, label="log10 |v_w| [m/s]")
+        a2.set_title("water velocity direction at the end (paper Fig. 21)", fontsize=10)
+        for ax in (a1, a2):
+            ax.scatter(col(pile, "x_m"), col(pile, "y_m"), s=5, c="k", marker="s")
+            ax.set_aspect("equal")
+            ax.set_xlim(0, 0.58)
+            ax.set_ylim(0, 0.25)
+            ax.set_xlabel("x [m]")
+            ax.set_ylabel("y [m]")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"sheet_pile_coupled_{k}_end.png"), dpi=120)
+        plt.close(fig)
+
 
 if __name__ == "__main__":
     main(sys.argv[1])

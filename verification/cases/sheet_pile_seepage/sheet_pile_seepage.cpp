@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <numeric>
 #include <optional>
 
 namespace sph::verify {
@@ -42,6 +43,27 @@ struct Level {
   std::vector<Sample> series{};
   Index water = 0, soil = 0;
   Real mass_error = 0, pile_force = 0, head_error = 0;
+};
+
+/// One output time of a coupled run: the soil surface's rise [m] (top particle row, from its start).
+struct HeaveSample {
+  Real t = 0;
+  Real near = 0;      ///< largest rise downstream within D of the pile
+  Real far = 0;       ///< largest rise downstream beyond 3D from the pile
+  Real upstream = 0;  ///< mean rise upstream (negative: settlement)
+  Real strain = 0;    ///< largest accumulated plastic shear strain
+  Real head = 0;      ///< head difference between the free surfaces [m]
+};
+
+/// A coupled run: the skeleton free, at one head difference.
+struct CoupledRun {
+  Real head = 0;         ///< m
+  bool control = false;  ///< the no-heave control
+  std::vector<HeaveSample> series{};
+  std::string stopped{};                  ///< the solver's message if the run stopped early
+  Real strain_max = 0;                    ///< largest accumulated plastic shear strain at the end
+  Vec<Dim> strain_at = Vec<Dim>::Zero();  ///< centroid of the most-strained particles at the end
+  std::size_t strain_count = 0;           ///< how many particles that centroid is over
 };
 
 /// Mean of a quantity over the window [t0, t1] of a series.
@@ -83,6 +105,16 @@ class SheetPileSeepage final : public Case {
     i_tol_ = chk.real("prism_tolerance", io::Bounds::positive());
     ref_dx_ = chk.real("reference_dx", io::Bounds::positive());
     rho_sat_ = chk.real("critical_density", io::Bounds::positive());
+    const auto cc = chk.table("coupled");
+    coupled_dt_ = cc.real("dt", io::Bounds::positive());
+    coupled_end_ = cc.real("end", io::Bounds::positive());
+    heave_min_ = cc.real("heave_min", io::Bounds::positive());
+    control_max_ = cc.real("control_max", io::Bounds::positive());
+    tip_distance_ = cc.real("tip_distance", io::Bounds::positive());
+    strain_fraction_ = cc.real("strain_fraction", io::Bounds::half_open(0.0, 1.0));
+    const Real control_safety = cc.real("control_safety", io::Bounds::positive());
+    coupled_every_ = cc.real("series_every", io::Bounds::positive());
+    for (const Real t : cc.reals("snapshots", io::Bounds::non_negative())) snapshot_times_.push_back(t);
     const Real dx = tier.real("dx", io::Bounds::positive());
     end_ = tier.real("end", io::Bounds::positive());
     auto window = tier.reals("window", io::Bounds::non_negative());
@@ -113,11 +145,133 @@ class SheetPileSeepage final : public Case {
     } catch (const std::invalid_argument& e) {
       chk.fail("reference_dx", e.what());
     }
+    if (tier.boolean("coupled")) {
+      for (const Real h : cc.reals("heads", io::Bounds::positive())) {
+        if (h > up0_ - down0_ + 1e-12)
+          cc.fail("heads", fmt::format("{} m exceeds the upstream water, upstream_level - downstream_level = {} m", h,
+                                       up0_ - down0_));
+        coupled_.push_back({h, false});
+      }
+      // The control head: Terzaghi's factor of safety i_c / (h i_prism/h) = control_safety, from the reference.
+      coupled_.push_back({critical_gradient() / (control_safety * reference_.prism_gradient), true});
+    }
   }
 
   void run(const RunContext& ctx) override {
     for (std::size_t k = 0; k < levels_.size(); ++k) run_level(levels_[k], ctx, k);
     write_reference(ctx);
+    for (std::size_t k = 0; k < coupled_.size(); ++k) run_coupled(coupled_[k], ctx, k);
+  }
+
+  Real critical_gradient() const { return (rho_sat_ - rho_w_) / rho_w_; }
+
+  /// The skeleton free at the first level's spacing: heave beside the pile, strain under its tip.
+  void run_coupled(CoupledRun& r, const RunContext& ctx, std::size_t k) {
+    dx_ = levels_.front().dx;
+    auto scene = io::build_scene<Dim>(*config_, dx_);
+    auto& sim = *scene.sim;
+    sim.set_time_step(coupled_dt_);
+    auto& S = sim.soils()[0];
+    S.fixed = false;
+    lower_upstream(sim, down0_ + r.head);
+    initial_state(sim, down0_ + r.head);
+    // Geostatic effective stress under the buoyant weight: sigma'_v = -gamma' d, sigma'_h = K0 sigma'_v.
+    const Real n = S.seepage.porosity;
+    const Real gamma_b = (S.rho0 - (1.0 - n) * rho_w_) * g_;
+    const auto& dp = std::get<DruckerPrager>(S.material).params();
+    const Real K0 = dp.nu / (1.0 - dp.nu);
+    auto& s = S.particles;
+    for (Index i = 0; i < s.size(); ++i) {
+      const Real sv = -gamma_b * (soil_.y1 - s.x[i][1]);
+      s.stress[i] = Tensor3::Zero();
+      s.stress[i].diagonal() << K0 * sv, sv, K0 * sv;
+      s.pressure[i] = -s.stress[i].trace() / 3.0;
+    }
+    sim.initialise();
+    const auto x0 = s.x;
+    std::vector<Index> top;  // the soil's top particle row
+    for (Index i = 0; i < s.size(); ++i)
+      if (x0[i][1] > soil_.y1 - dx_) top.push_back(i);
+    auto heave = [&](const Simulation<Dim>& sm) {
+      const auto& q = sm.soils()[0].particles;
+      HeaveSample h;
+      h.t = sm.time();
+      Real up_sum = 0;
+      int up_n = 0;
+      for (const Index i : top) {
+        const Real rise = q.x[i][1] - x0[i][1];
+        const Real x = x0[i][0];
+        if (x > pile_[1] && x < pile_[1] + D_) h.near = std::max(h.near, rise);
+        if (x > pile_[1] + 3.0 * D_) h.far = std::max(h.far, rise);
+        if (x < pile_[0]) {
+          up_sum += rise;
+          ++up_n;
+        }
+      }
+      h.upstream = up_n > 0 ? up_sum / up_n : 0.0;
+      for (Index i = 0; i < q.size(); ++i) h.strain = std::max(h.strain, q.plastic_strain[i]);
+      const auto& w = sm.fluids()[0].particles;
+      h.head = level(w, soil_.x0, pile_[0]) - level(w, pile_[1], soil_.x1);
+      return h;
+    };
+    const std::string tag = coupled_tag(r);
+    std::vector<Observer<Dim>> obs;
+    obs.push_back({coupled_every_, [&](const Simulation<Dim>& sm) { r.series.push_back(heave(sm)); }});
+    std::size_t next_snapshot = 0;
+    obs.push_back({coupled_every_, [&](const Simulation<Dim>& sm) {
+                     while (next_snapshot < snapshot_times_.size() &&
+                            sm.time() >= snapshot_times_[next_snapshot] - 1e-9) {
+                       write_particles(ctx.out_dir / fmt::format("coupled_{}_t{:05.2f}.csv", k, sm.time()), sm);
+                       ++next_snapshot;
+                     }
+                   }});
+    try {
+      run_until<Dim>(sim, coupled_end_, obs, [&](const ProgressInfo& pi) {
+        ctx.progress((static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(coupled_.size()),
+                     fmt::format("{}: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s", tag, pi.time, pi.end_time,
+                                 pi.steps_per_second, pi.eta_seconds));
+      });
+    } catch (const SimulationError& e) {  // keep what was measured; the checks report the stop
+      r.stopped = e.what();
+      sim.restore_last_good();
+      write_particles(ctx.out_dir / fmt::format("coupled_{}_stopped.csv", k), sim);
+    }
+    // Where the strain concentrates: the centroid of the most-strained fraction of the soil particles.
+    std::vector<Index> order(static_cast<std::size_t>(s.size()));
+    std::iota(order.begin(), order.end(), Index{0});
+    std::sort(order.begin(), order.end(), [&](Index a, Index b) { return s.plastic_strain[a] > s.plastic_strain[b]; });
+    const auto n_top = std::max<std::size_t>(1, static_cast<std::size_t>(strain_fraction_ * order.size()));
+    r.strain_max = s.plastic_strain[order.front()];
+    for (std::size_t m = 0; m < n_top; ++m) r.strain_at += s.x[order[m]] / static_cast<Real>(n_top);
+    r.strain_count = n_top;
+    write_particles(ctx.out_dir / fmt::format("coupled_{}_end.csv", k), sim);
+    std::ofstream csv(ctx.out_dir / fmt::format("heave_{}.csv", k));
+    csv << fmt::format(
+        "# {}, dx = {} m, D = {} m\nt_s,rise_near_m,rise_far_m,rise_upstream_m,max_plastic_strain,head_m\n", tag, dx_,
+        D_);
+    for (const auto& h : r.series)
+      csv << fmt::format("{},{},{},{},{},{}\n", h.t, h.near, h.far, h.upstream, h.strain, h.head);
+  }
+
+  std::string coupled_tag(const CoupledRun& r) const {
+    return fmt::format("{} run, h = {:.4g} m (F = {:.2f})", r.control ? "control" : "coupled", r.head,
+                       critical_gradient() / (reference_.prism_gradient * r.head));
+  }
+
+  /// Starts the upstream reservoir at `level` (at or below the case file's): its water above is removed.
+  void lower_upstream(Simulation<Dim>& sim, Real level) const {
+    auto& F = sim.fluids()[0];
+    const auto& w = F.particles;
+    ParticleSet<Dim> kept(w.name(), ParticleKind::fluid);
+    std::vector<Real> porosity;
+    for (Index i = 0; i < w.size(); ++i) {
+      if (w.x[i][0] < pile_[0] && w.x[i][1] > level) continue;
+      const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
+      kept.id[static_cast<std::size_t>(j)] = w.id[i];
+      porosity.push_back(F.porosity_of(i));
+    }
+    F.particles = std::move(kept);
+    F.porosity = std::move(porosity);
   }
 
   void run_level(Level& lv, const RunContext& ctx, std::size_t k) {
@@ -125,7 +279,7 @@ class SheetPileSeepage final : public Case {
     auto scene = io::build_scene<Dim>(*config_, lv.dx);
     auto& sim = *scene.sim;
     sim.set_time_step(lv.dt);
-    initial_state(sim);
+    initial_state(sim, up0_);
     sim.initialise();
     const auto& w = sim.fluids()[0].particles;
     lv.water = w.size();
@@ -240,7 +394,8 @@ class SheetPileSeepage final : public Case {
       checks.info("observed order of the prism-gradient error, last two levels", order(i_err), "-",
                   fmt::format("|error| {:.4f} then {:.4f}", i_err[n - 2], i_err[n - 1]));
     }
-    const Real i_c = (rho_sat_ - rho_w_) / rho_w_;
+    for (const auto& r : coupled_) evaluate_coupled(r, checks);
+    const Real i_c = critical_gradient();
     const Real h_paper = up0_ - down0_;
     checks.info(fmt::format("Terzaghi factor of safety against heave at h = {:.3g} m, F = i_c / i_prism", h_paper),
                 i_c / (reference_.prism_gradient * h_paper), "-",
@@ -250,6 +405,48 @@ class SheetPileSeepage final : public Case {
   }
 
  private:
+  void evaluate_coupled(const CoupledRun& r, CheckList& checks) const {
+    const std::string tag = coupled_tag(r);
+    const Real t_end = r.series.empty() ? 0.0 : r.series.back().t;
+    const std::string stop = r.stopped.empty() ? fmt::format("ran to {} s", coupled_end_)
+                                               : fmt::format("the run stopped at t = {:.3f} s: {}", t_end, r.stopped);
+    Real near_max = 0, far_end = 0, up_end = 0;
+    for (const auto& h : r.series) near_max = std::max(near_max, h.near);
+    if (!r.series.empty()) {
+      far_end = r.series.back().far;
+      up_end = r.series.back().upstream;
+    }
+    const Real near_end = r.series.empty() ? 0.0 : r.series.back().near;
+    if (!r.control) {
+      auto& c = checks.at_least(fmt::format("surface rise within D of the pile at the end / dx, {}", tag),
+                                near_end / dx_, heave_min_, 0.0, "-",
+                                fmt::format("heave develops downstream: rise > dx (REFERENCE.md case 5); {}", stop));
+      if (!r.stopped.empty()) c.passed = false;  // an early stop fails whatever was reached (said in the source)
+      const Real tip_x = 0.5 * (pile_[0] + pile_[1]), tip_y = soil_.y1 - D_;
+      const Real dist = std::hypot(r.strain_at[0] - tip_x, r.strain_at[1] - tip_y);
+      checks.at_most(
+          fmt::format("distance from the pile tip of the most-strained {:.0f} % of the soil (centroid) / D, {}",
+                      100.0 * strain_fraction_, tag),
+          dist / D_, 0.0, tip_distance_, "-",
+          fmt::format("the strain concentrates below the pile tip (paper Fig. 22; REFERENCE.md case 5): within {} D; "
+                      "centroid of {} particles at ({:.3f}, {:.3f}) m, tip at ({:.3f}, {:.3f}) m; largest plastic "
+                      "shear strain {:.3g}",
+                      tip_distance_, r.strain_count, r.strain_at[0], r.strain_at[1], tip_x, tip_y, r.strain_max));
+    } else {
+      auto& c = checks.at_most(fmt::format("largest surface rise within D of the pile over the run / dx, {}", tag),
+                               near_max / dx_, 0.0, control_max_, "-",
+                               fmt::format("no heave at F >= 2: rise < 0.2 dx (REFERENCE.md case 5); {}", stop));
+      if (!r.stopped.empty()) c.passed = false;
+    }
+    checks.info(fmt::format("largest rise beyond 3D from the pile at the end / dx, {}", tag), far_end / dx_, "-",
+                "heave concentrated beside the pile if this is well below the rise within D");
+    checks.info(fmt::format("mean surface rise upstream at the end / dx, {}", tag), up_end / dx_, "-",
+                "negative: the upstream surface settles under the downward seepage force");
+    if (!r.series.empty())
+      checks.info(fmt::format("head difference at the end, {}", tag), r.series.back().head, "m",
+                  fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
+  }
+
   /// Level of the free surface over x in (x0, x1): the mean height of the top particle row plus dx/2.
   Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
     Real top = -1e300;
@@ -300,12 +497,12 @@ class SheetPileSeepage final : public Case {
   }
 
   /// Each side hydrostatic to its own free surface (also below the pile's tip), the water at rest.
-  void initial_state(Simulation<Dim>& sim) const {
+  void initial_state(Simulation<Dim>& sim, Real upstream_level) const {
     auto& F = sim.fluids()[0];
     auto& w = F.particles;
     const Real centre = 0.5 * (pile_[0] + pile_[1]);
     for (Index i = 0; i < w.size(); ++i) {
-      const Real surface = w.x[i][0] < centre ? up0_ : down0_;
+      const Real surface = w.x[i][0] < centre ? upstream_level : down0_;
       const Real p = std::max(0.0, rho_w_ * g_ * (surface - w.x[i][1]));
       w.rho[i] = F.porosity_of(i) * F.water.density(p);
       w.v[i].setZero();
@@ -380,16 +577,19 @@ class SheetPileSeepage final : public Case {
     std::ofstream pc(file);
     pc << fmt::format("# particles at t = {} s; head = p / (rho_w g) + y - downstream level, h = {} m\n", sim.time(),
                       up - down)
-       << "set,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa,head_m\n";
+       << "set,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa,head_m,plastic_strain\n"
+       << "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n";
     for (Index i = 0; i < w.size(); ++i)
-      pc << fmt::format("water,{},{},{},{},{},{},{}\n", w.x[i][0], w.x[i][1], w.v[i][0], w.v[i][1], F.porosity_of(i),
+      pc << fmt::format("water,{},{},{},{},{},{},{},0\n", w.x[i][0], w.x[i][1], w.v[i][0], w.v[i][1], F.porosity_of(i),
                         w.pressure[i], sph_head(sim, i, down));
-    const auto& s = sim.soils()[0].particles;
+    const auto& S = sim.soils()[0];
+    const auto& s = S.particles;
     for (Index i = 0; i < s.size(); ++i)
-      pc << fmt::format("soil,{},{},0,0,{},0,nan\n", s.x[i][0], s.x[i][1], sim.soils()[0].seepage.porosity);
+      pc << fmt::format("soil,{},{},{},{},{},{},nan,{}\n", s.x[i][0], s.x[i][1], s.v[i][0], s.v[i][1],
+                        S.seepage.porosity_at(s.rho[i], S.rho0), -s.stress[i](1, 1), s.plastic_strain[i]);
     for (const auto& b : sim.boundaries())
       for (Index i = 0; i < b.particles.size(); ++i)
-        pc << fmt::format("{},{},{},0,0,0,{},nan\n", b.particles.name() == "pile" ? "pile" : "wall",
+        pc << fmt::format("{},{},{},0,0,0,{},nan,0\n", b.particles.name() == "pile" ? "pile" : "wall",
                           b.particles.x[i][0], b.particles.x[i][1], b.particles.pressure[i]);
   }
 
@@ -402,6 +602,10 @@ class SheetPileSeepage final : public Case {
   analytic::SheetPileSection section_{};
   analytic::SteadySeepage reference_{};
   std::vector<Level> levels_;
+  std::vector<CoupledRun> coupled_;
+  Real coupled_dt_ = 0, coupled_end_ = 0, heave_min_ = 0, control_max_ = 0, tip_distance_ = 0, coupled_every_ = 0;
+  Real strain_fraction_ = 0;
+  std::vector<Real> snapshot_times_;
 };
 
 }  // namespace

@@ -17,7 +17,8 @@
 ///              initial_stress = [sxx, syy, szz] (Pa, tension positive), fixed = false (optional: skeleton held)
 ///     [soil.material] model = "drucker_prager"|"linear_elastic", E, nu, phi, c, psi, fit (see material_point.hpp)
 ///     [soil.artificial_stress] epsilon = 0.3, n = 4 (optional; Gray et al. 2001, physics/artificial_stress.hpp)
-///     [soil.seepage] porosity = 0.4, permeability = 0.01 (m/s) (optional: couples the soil to every fluid set,
+///     [soil.seepage] porosity = 0.4, permeability = 0.01 (m/s), drag = "explicit"|"semi_implicit" (optional;
+///                    physics/seepage.hpp) (optional table: couples the soil to every fluid set,
 ///                    physics/seepage.hpp; rho0 is then the partial density (1 - n) rho_grain = rho_sat - n rho_w,
 ///                    and fluid blocks placed inside the soil become pore water of mass n rho dx^d)
 ///     [[soil.block]] box = [x0, y0, x1, y1]

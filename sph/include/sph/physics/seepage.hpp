@@ -41,6 +41,15 @@
 ///
 /// Stability: the drag relaxes v_w - v_s at the rate lambda = (n g / k)(1 + n rho_w / rho_s) (water and soil
 /// sides together); the explicit update needs dt < 2 / lambda (<= 2k / (n g), the limit of the issue).
+///
+/// Semi-implicit drag (`drag = "semi_implicit"`): the water's own velocity is taken at the end of the step in its
+/// drag, the soil's at the start. With Lambda_a = sum_s w_as n_a g / k_s and a_a every other acceleration,
+///   v_a' = v_a + dt dv_a,   dv_a = (a_a + D_a) / (1 + dt Lambda_a),   D_a = -sum_s w_as (n_a g / k_s)(v_a - v_s),
+/// and the soil takes the reaction of every pair with the water's new velocity, (m_a / m_s) w_as (n_a g / k_s)
+/// (v_a' - v_s), so Newton's third law still holds pair by pair. A steady flow is still exactly Darcy's (v_a' =
+/// v_a gives dv_a = 0 at D_a = -a_a). For one water-soil pair (mass ratio mu = m_a / m_s = n rho_w / rho_s) the
+/// relative velocity is multiplied by (1 - mu x) / (1 + x) per step, x = dt n g / k: stable at any dt when
+/// mu <= 1, else for dt < 2 / ((n g / k)(mu - 1)). Low-permeability soils then run at the stress-limited step.
 #include <sph/core/types.hpp>
 
 #include <stdexcept>
@@ -49,8 +58,9 @@
 namespace sph {
 
 struct Seepage {
-  Real porosity = 0.0;      ///< n_0 at the reference density rho0 of the soil, in (0, 1)
-  Real permeability = 0.0;  ///< Darcy coefficient of permeability k [m/s]; 0 = the soil is not coupled
+  Real porosity = 0.0;         ///< n_0 at the reference density rho0 of the soil, in (0, 1)
+  Real permeability = 0.0;     ///< Darcy coefficient of permeability k [m/s]; 0 = the soil is not coupled
+  bool semi_implicit = false;  ///< the semi-implicit drag update (above) instead of the explicit one
 
   /// Soil presence (sum of V W over the soil and its wall mirror) at and above which a water particle counts as
   /// fully inside the soil: below the lattice sum (1 to within 1 %) with room for a disordered skeleton.
