@@ -89,10 +89,14 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
       const Real n = f.seepage.porosity, rho_w = fluids_.front().water.rho0();
       const Real mu = n * rho_w / f.rho0;  // water-to-soil mass ratio of the mixture
       if (!f.seepage.semi_implicit) {
-        const Real rate = f.seepage.drag_rate(n, g) * (1.0 + mu);
+        // A held skeleton does not take the reaction: the water alone relaxes, at n g / k.
+        const Real rate = f.seepage.drag_rate(n, g) * (f.fixed ? 1.0 : 1.0 + mu);
         tighten(lim, 2.0 / rate, "drag",
-                fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
-                            n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
+                f.fixed ? fmt::format("2 / (n g / k) with n = {}, k = {} m/s, the skeleton held ({})", n,
+                                      f.seepage.permeability, f.particles.name())
+                        : fmt::format("2 / ((n g / k)(1 + n rho_w / rho_s)) with n = {}, k = {} m/s, rho_w = {}, "
+                                      "rho_s = {} ({})",
+                                      n, f.seepage.permeability, rho_w, f.rho0, f.particles.name()));
       } else if (mu > 1.0 && !f.fixed)
         tighten(lim, 2.0 / (f.seepage.drag_rate(n, g) * (mu - 1.0)), "semi-implicit drag",
                 fmt::format("2 / ((n g / k)(n rho_w / rho_s - 1)) with n = {}, k = {} m/s, rho_w = {}, rho_s = {} ({})",
@@ -138,7 +142,7 @@ void Simulation<Dim>::initialise() {
 template <int Dim>
 void Simulation<Dim>::set_time_step(Real dt) {
   if (!(dt > 0.0)) throw std::invalid_argument(fmt::format("time step must be > 0, got {}", dt));
-  if (initialised_) throw std::invalid_argument("the time step can only be set before initialise()");
+  if (initialised_) throw std::logic_error("Simulation::set_time_step called after initialise()");
   time_control_.dt = dt;
   dt_ = dt;
 }
@@ -240,20 +244,24 @@ void Simulation<Dim>::build_neighbors() {
     lists(soils_, fluid_cells_, sf_, none);
   }
   // A one-sided boundary extrapolates each particle's pressure, velocity and stress only from the particles its
-  // normal faces (the wall-to-particle lists); the particles still see every particle of it (the particle-to-wall
-  // lists are whole), so that a particle pushed into a thin structure is pushed back out.
+  // normal faces (copies of its rows of the wall-to-particle lists); the forces keep every pair, and the
+  // particles see every particle of it, so that a particle pushed into a thin structure is pushed back out.
+  bf_facing_.resize(boundaries_.size());
+  bs_facing_.resize(boundaries_.size());
   for (std::size_t b = 0; b < boundaries_.size(); ++b) {
     if (!boundaries_[b].one_sided) continue;
     const auto& w = boundaries_[b].particles;
     // Particle x faces wall particle k when it lies on the side of k's normal.
     auto faces = [&](const Vec<Dim>& x, Index k) { return domain_.displacement(x, w.x[k]).dot(w.normal[k]) > 0.0; };
+    bf_facing_[b] = bf_[b];
+    bs_facing_[b] = bs_[b];
     for (std::size_t s = 0; s < fluids_.size(); ++s) {
       const auto& f = fluids_[s].particles;
-      keep_pairs(bf_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
+      keep_pairs(bf_facing_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
     }
     for (std::size_t s = 0; s < soils_.size(); ++s) {
       const auto& f = soils_[s].particles;
-      keep_pairs(bs_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
+      keep_pairs(bs_facing_[b][s], [&](Index k, Index j) { return faces(f.x[j], k); });
     }
   }
 }
@@ -323,7 +331,7 @@ void Simulation<Dim>::boundary_from_fluid() {
             for (std::size_t s = 0; s < fluids_.size(); ++s) {
               const auto& f = fluids_[s].particles;
               const Real* n = coupled_ ? fluids_[s].porosity.data() : nullptr;  // pore water: true density rho / n
-              const auto& nl = bf_[b][s];
+              const auto& nl = facing_fluid(b, s);
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
                 const Real Wij = W.W(xij.norm());
@@ -568,7 +576,7 @@ void Simulation<Dim>::boundary_from_soil() {
               const auto& S = soils_[s];
               const auto& f = S.particles;
               const bool porous = coupled_ && S.seepage.enabled();
-              const auto& nl = bs_[b][s];
+              const auto& nl = facing_soil(b, s);
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
                 const Real Wij = W.W(xij.norm());
@@ -596,7 +604,7 @@ void Simulation<Dim>::boundary_from_soil() {
               Real omega = 0.0;
               for (std::size_t s = 0; s < fluids_.size(); ++s) {
                 const auto& f = fluids_[s].particles;
-                for_each_neighbor(bf_[b][s], i, [&](Index j) {
+                for_each_neighbor(facing_fluid(b, s), i, [&](Index j) {
                   omega += f.mass[j] / f.rho[j] * W.W(domain_.displacement(w.x[i], f.x[j]).norm());
                 });
               }

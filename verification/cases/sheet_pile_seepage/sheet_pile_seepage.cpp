@@ -20,6 +20,7 @@
 #include <fstream>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 
 namespace sph::verify {
 namespace {
@@ -42,7 +43,7 @@ struct Level {
   Real dx = 0, dt = 0;
   std::vector<Sample> series{};
   Index water = 0, soil = 0;
-  Real mass_error = 0, pile_force = 0, head_error = 0;
+  Real pile_force = 0, head_error = 0;
 };
 
 /// One output time of a coupled run: the soil surface's rise [m] (top particle row, from its start).
@@ -104,7 +105,6 @@ class SheetPileSeepage final : public Case {
     q_tol_ = chk.real("discharge_tolerance", io::Bounds::positive());
     i_tol_ = chk.real("prism_tolerance", io::Bounds::positive());
     ref_dx_ = chk.real("reference_dx", io::Bounds::positive());
-    rho_sat_ = chk.real("critical_density", io::Bounds::positive());
     const auto cc = chk.table("coupled");
     coupled_dt_ = cc.real("dt", io::Bounds::positive());
     coupled_end_ = cc.real("end", io::Bounds::positive());
@@ -136,24 +136,42 @@ class SheetPileSeepage final : public Case {
     if (!(series_every_ > 0.0)) config.fail("output", "series_every must be > 0: the checks average the series");
     k_ = sim.soils()[0].seepage.permeability;
     rho_w_ = sim.fluids()[0].water.rho0();
+    rho_sat_ = sim.soils()[0].rho0 + sim.soils()[0].seepage.porosity * rho_w_;  // partial density + pore water
     g_ = sim.gravity().norm();
     // The reference: unit head and permeability, so that Q / (k h) and i / h are its outputs.
-    section_ = {
-        soil_.x1 - soil_.x0, soil_.y1 - soil_.y0, 0.5 * (pile_[0] + pile_[1]), pile_[1] - pile_[0], D_, 1.0, 1.0};
+    section_ = {soil_.x1 - soil_.x0,
+                soil_.y1 - soil_.y0,
+                0.5 * (pile_[0] + pile_[1]) - soil_.x0,
+                pile_[1] - pile_[0],
+                D_,
+                1.0,
+                1.0};
     try {
       reference_ = analytic::solve_sheet_pile(section_, ref_dx_);
     } catch (const std::invalid_argument& e) {
       chk.fail("reference_dx", e.what());
     }
-    if (tier.boolean("coupled")) {
-      for (const Real h : cc.reals("heads", io::Bounds::positive())) {
-        if (h > up0_ - down0_ + 1e-12)
-          cc.fail("heads", fmt::format("{} m exceeds the upstream water, upstream_level - downstream_level = {} m", h,
-                                       up0_ - down0_));
-        coupled_.push_back({h, false});
-      }
-      // The control head: Terzaghi's factor of safety i_c / (h i_prism/h) = control_safety, from the reference.
-      coupled_.push_back({critical_gradient() / (control_safety * reference_.prism_gradient), true});
+    // Heads are whole numbers of particle layers above the downstream water (the reservoir is a lattice block).
+    auto layers = [&](Real h) { return std::floor(h / dx + 1e-9) * dx; };
+    for (const auto& run : tier.strings("coupled")) {
+      if (run == "heave") {
+        for (const Real h : cc.reals("heads", io::Bounds::positive())) {
+          if (h > up0_ - down0_ + 1e-12)
+            cc.fail("heads", fmt::format("{} m exceeds the upstream water, upstream_level - downstream_level = {} m", h,
+                                         up0_ - down0_));
+          if (std::abs(layers(h) - h) > 1e-9)
+            cc.fail("heads", fmt::format("{} m is not a whole number of layers of dx = {} m", h, dx));
+          coupled_.push_back({h, false});
+        }
+      } else if (run == "control") {
+        // The control head: Terzaghi's factor of safety i_c / i_prism at least control_safety (from the reference),
+        // rounded down to whole layers, so that F >= control_safety.
+        const Real h = layers(critical_gradient() / (control_safety * reference_.prism_gradient));
+        if (!(h > 0.0))
+          cc.fail("control_safety", fmt::format("{} needs a head below one layer, {} m", control_safety, dx));
+        coupled_.push_back({h, true});
+      } else
+        tier.fail("coupled", fmt::format("unknown run '{}': the runs are \"heave\" and \"control\"", run));
     }
   }
 
@@ -265,7 +283,7 @@ class SheetPileSeepage final : public Case {
     ParticleSet<Dim> kept(w.name(), ParticleKind::fluid);
     std::vector<Real> porosity;
     for (Index i = 0; i < w.size(); ++i) {
-      if (w.x[i][0] < pile_[0] && w.x[i][1] > level) continue;
+      if (w.x[i][0] < pile_[0] && w.x[i][1] + 0.5 * dx_ > level + 1e-9) continue;  // rows reaching above it
       const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
       kept.id[static_cast<std::size_t>(j)] = w.id[i];
       porosity.push_back(F.porosity_of(i));
@@ -286,8 +304,6 @@ class SheetPileSeepage final : public Case {
     lv.soil = sim.soils()[0].particles.size();
     write_particles(ctx.out_dir / fmt::format("particles_start_{}.csv", k), sim);
     auto& series = lv.series;
-    Real m0 = 0;
-    for (Index i = 0; i < w.size(); ++i) m0 += w.mass[i];
     // The fluxes are averaged over each output interval (every step), as in falling_head: a single instant would
     // sample the WCSPH pressure noise; the levels are read at the output time.
     std::array<Real, 2> sum{};
@@ -316,9 +332,6 @@ class SheetPileSeepage final : public Case {
                    fmt::format("fixed skeleton, dx = {} m: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s", lv.dx,
                                pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
     });
-    Real m1 = 0;
-    for (Index i = 0; i < w.size(); ++i) m1 += w.mass[i];
-    lv.mass_error = std::abs(m1 / m0 - 1.0);
     lv.pile_force = sim.boundaries()[pile_set(sim)].force[0];
     lv.head_error = head_field_error(sim);
     write(ctx, sim, lv, k);
@@ -343,13 +356,13 @@ class SheetPileSeepage final : public Case {
       checks.relative(fmt::format("discharge Q / (k h) under the pile, {}, {}", tag, when), q, reference_.discharge,
                       q_tol_, "-",
                       ref + fmt::format("; Q = n (v_w - v_s) over x {}-{} m, y {}-{} m times its height (REFERENCE.md "
-                                        "case 5: within 10 %)",
-                                        pile_[0], pile_[1], soil_.y0, soil_.y1 - D_));
+                                        "case 5: within {:g} %)",
+                                        pile_[0], pile_[1], soil_.y0, soil_.y1 - D_, 100.0 * q_tol_));
       checks.relative(fmt::format("Terzaghi's prism gradient i / h, {}, {}", tag, when), i, reference_.prism_gradient,
                       i_tol_, "1/m",
                       ref + fmt::format("; prism depth D = {} m, width D/2 beside the pile; i = mean upward Darcy flux "
-                                        "/ k (REFERENCE.md case 5: within 10 %)",
-                                        D_));
+                                        "/ k (REFERENCE.md case 5: within {:g} %)",
+                                        D_, 100.0 * i_tol_));
       checks.info(fmt::format("Q / (k h), second / first half of the window, {}", tag),
                   window_mean(series, tm, t1, q_ratio) / window_mean(series, t0, tm, q_ratio), "-",
                   fmt::format("steadiness: {:.4f} then {:.4f}", window_mean(series, t0, tm, q_ratio),
@@ -378,8 +391,8 @@ class SheetPileSeepage final : public Case {
                   "reference at the same head");
       checks.info(fmt::format("horizontal force of the water on the pile at the end, {}", tag), lv.pile_force, "N/m",
                   "towards +x (downstream)");
-      checks.at_most(fmt::format("relative change of the water mass, {}", tag), lv.mass_error, 0.0, 1e-12, "-",
-                     fmt::format("mass conservation: {} water particles of constant mass", lv.water));
+      checks.info(fmt::format("water particles at the end (of constant mass), {}", tag), static_cast<double>(lv.water),
+                  "-", "none lost: a particle leaving the domain stops the run");
       checks.info(
           fmt::format("soil particles (fixed), {}", tag), static_cast<double>(lv.soil), "-",
           fmt::format("{} water particles, dt = {} s (Table 6 at dx = 0.01 m: 928 soil, 1678 water)", lv.water, lv.dt));
@@ -418,24 +431,27 @@ class SheetPileSeepage final : public Case {
     }
     const Real near_end = r.series.empty() ? 0.0 : r.series.back().near;
     if (!r.control) {
-      auto& c = checks.at_least(fmt::format("surface rise within D of the pile at the end / dx, {}", tag),
-                                near_end / dx_, heave_min_, 0.0, "-",
-                                fmt::format("heave develops downstream: rise > dx (REFERENCE.md case 5); {}", stop));
+      auto& c = checks.at_least(
+          fmt::format("surface rise within D of the pile at the end / dx, {}", tag), near_end / dx_, heave_min_, 0.0,
+          "-", fmt::format("heave develops downstream: rise > {} dx (REFERENCE.md case 5); {}", heave_min_, stop));
       if (!r.stopped.empty()) c.passed = false;  // an early stop fails whatever was reached (said in the source)
       const Real tip_x = 0.5 * (pile_[0] + pile_[1]), tip_y = soil_.y1 - D_;
       const Real dist = std::hypot(r.strain_at[0] - tip_x, r.strain_at[1] - tip_y);
-      checks.at_most(
+      auto& tip = checks.at_most(
           fmt::format("distance from the pile tip of the most-strained {:.0f} % of the soil (centroid) / D, {}",
                       100.0 * strain_fraction_, tag),
           dist / D_, 0.0, tip_distance_, "-",
           fmt::format("the strain concentrates below the pile tip (paper Fig. 22; REFERENCE.md case 5): within {} D; "
                       "centroid of {} particles at ({:.3f}, {:.3f}) m, tip at ({:.3f}, {:.3f}) m; largest plastic "
                       "shear strain {:.3g}",
-                      tip_distance_, r.strain_count, r.strain_at[0], r.strain_at[1], tip_x, tip_y, r.strain_max));
+                      tip_distance_, r.strain_count, r.strain_at[0], r.strain_at[1], tip_x, tip_y, r.strain_max) +
+              "; " + stop);
+      if (!r.stopped.empty()) tip.passed = false;
     } else {
-      auto& c = checks.at_most(fmt::format("largest surface rise within D of the pile over the run / dx, {}", tag),
-                               near_max / dx_, 0.0, control_max_, "-",
-                               fmt::format("no heave at F >= 2: rise < 0.2 dx (REFERENCE.md case 5); {}", stop));
+      auto& c =
+          checks.at_most(fmt::format("largest surface rise within D of the pile over the run / dx, {}", tag),
+                         near_max / dx_, 0.0, control_max_, "-",
+                         fmt::format("no heave at F >= 2: rise < {} dx (REFERENCE.md case 5); {}", control_max_, stop));
       if (!r.stopped.empty()) c.passed = false;
     }
     checks.info(fmt::format("largest rise beyond 3D from the pile at the end / dx, {}", tag), far_end / dx_, "-",
@@ -447,19 +463,21 @@ class SheetPileSeepage final : public Case {
                   fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
   }
 
-  /// Level of the free surface over x in (x0, x1): the mean height of the top particle row plus dx/2.
+  /// Level of the free surface over x in (x0, x1): in each column of width dx the highest particle plus dx/2,
+  /// the median over the columns (a particle thrown up moves only its own column).
   Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
-    Real top = -1e300;
-    for (Index i = 0; i < p.size(); ++i)
-      if (p.x[i][0] > x0 && p.x[i][0] < x1) top = std::max(top, p.x[i][1]);
-    Real s = 0;
-    int n = 0;
-    for (Index i = 0; i < p.size(); ++i)
-      if (p.x[i][0] > x0 && p.x[i][0] < x1 && p.x[i][1] > top - 0.5 * dx_) {
-        s += p.x[i][1];
-        ++n;
-      }
-    return n > 0 ? s / n + 0.5 * dx_ : std::nan("");
+    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round((x1 - x0) / dx_)));
+    std::vector<Real> top(columns, -1e300);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real x = p.x[i][0];
+      if (!(x > x0 && x < x1)) continue;
+      const auto c = std::min(columns - 1, static_cast<std::size_t>((x - x0) / dx_));
+      top[c] = std::max(top[c], p.x[i][1]);
+    }
+    std::erase(top, -1e300);
+    if (top.empty()) return std::nan("");
+    std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(top.size() / 2), top.end());
+    return top[top.size() / 2] + 0.5 * dx_;
   }
 
   /// Area of particle i's cell [x - dx/2, x + dx/2]^2 inside r, over dx^2.
@@ -487,6 +505,8 @@ class SheetPileSeepage final : public Case {
       qy += b * q[1];
       wp += b;
     }
+    if (!(ws > 0.0 && wp > 0.0))
+      throw std::runtime_error("sheet_pile_seepage: no water particle under the pile or in Terzaghi's prism");
     return {qx / ws * (strip.y1 - strip.y0), qy / wp / k_};
   }
 

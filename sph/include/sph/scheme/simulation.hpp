@@ -129,7 +129,9 @@ struct BoundarySet {
   /// A thin structure with water or soil on both faces (a sheet pile): each wall particle extrapolates pressure,
   /// velocity and stress only from the particles on the side its normal points to (Adami et al. 2012 assume one
   /// side per wall particle), so each face carries its own side's values. The particles still interact with
-  /// every wall particle: a particle that strays into the structure is pushed back out.
+  /// every wall particle, so that one that strays into the structure is pushed back out; a particle within 2h
+  /// of the far face (2 dx away behind a two-particle pile at h = 1.2 dx) therefore also reads that face's
+  /// values, with a kernel gradient about a tenth of the near face's. The recorded force is over all pairs.
   bool one_sided = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
@@ -168,8 +170,8 @@ class Simulation {
   void restore_last_good();
 
   /// Replace the case file's fixed (or first) time step; call before `initialise()`, which checks it against the
-  /// stability limits. Throws std::invalid_argument unless dt > 0 or once initialised.
-  void set_time_step(Real dt);
+  /// stability limits.
+  void set_time_step(Real dt);  // throws std::invalid_argument if dt <= 0, std::logic_error once initialised
 
   /// The smallest stability limit for the current state.
   TimeStepLimit stable_dt() const;
@@ -257,6 +259,15 @@ class Simulation {
   std::vector<std::vector<NeighborList>> ss_, sb_, bs_;
   // fluid <- soil and soil <- fluid (built only when coupled).
   std::vector<std::vector<NeighborList>> fs_, sf_;
+  // The rows of bf_ and bs_ that a one-sided boundary's particles extrapolate from (built only for those sets;
+  // the forces use the whole lists). `facing_fluid(b, s)` and `facing_soil(b, s)` pick the list to extrapolate from.
+  std::vector<std::vector<NeighborList>> bf_facing_, bs_facing_;
+  const NeighborList& facing_fluid(std::size_t b, std::size_t s) const {
+    return boundaries_[b].one_sided ? bf_facing_[b][s] : bf_[b][s];
+  }
+  const NeighborList& facing_soil(std::size_t b, std::size_t s) const {
+    return boundaries_[b].one_sided ? bs_facing_[b][s] : bs_[b][s];
+  }
 };
 
 }  // namespace sph
