@@ -153,9 +153,10 @@ class SheetPileSeepage final : public Case {
     }
     // Heads are whole numbers of particle layers above the downstream water (the reservoir is a lattice block).
     auto layers = [&](Real h) { return std::floor(h / dx + 1e-9) * dx; };
+    const auto heads = cc.reals("heads", io::Bounds::positive());
     for (const auto& run : tier.strings("coupled")) {
       if (run == "heave") {
-        for (const Real h : cc.reals("heads", io::Bounds::positive())) {
+        for (const Real h : heads) {
           if (h > up0_ - down0_ + 1e-12)
             cc.fail("heads", fmt::format("{} m exceeds the upstream water, upstream_level - downstream_level = {} m", h,
                                          up0_ - down0_));
