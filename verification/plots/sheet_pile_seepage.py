@@ -174,7 +174,7 @@ def coupled(out, path, k):
             ax.set_xlim(0.1, 0.5)
             ax.set_ylim(0.05, 0.22)
             ax.set_aspect("equal")
-            ax.set_title(re.search(r"t = ([0-9.eE+-]+) s", sh).group(0), fontsize=9)
+            ax.set_title("t = {:.2f} s".format(float(re.search(r"t = ([0-9.eE+-]+) s", sh).group(1))), fontsize=9)
         axes[-1, 0].set_xlabel("x [m]")
         fig.suptitle(tag + ": soil near the pile (grey line: initial surface)", fontsize=10)
         fig.tight_layout()
