@@ -464,8 +464,8 @@ class SheetPileSeepage final : public Case {
                   fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
   }
 
-  /// Level of the free surface over x in (x0, x1): in each column of width dx the highest particle plus dx/2,
-  /// the median over the columns (a particle thrown up moves only its own column).
+  /// Level of the free surface over x in (x0, x1): in each column of width dx the highest particle; the mean of
+  /// those within dx/2 of their median, plus dx/2 (a particle thrown up moves only its own column, and is left out).
   Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
     const auto columns = static_cast<std::size_t>(std::max(1.0, std::round((x1 - x0) / dx_)));
     std::vector<Real> top(columns, -1e300);
@@ -478,7 +478,15 @@ class SheetPileSeepage final : public Case {
     std::erase(top, -1e300);
     if (top.empty()) return std::nan("");
     std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(top.size() / 2), top.end());
-    return top[top.size() / 2] + 0.5 * dx_;
+    const Real median = top[top.size() / 2];
+    Real sum = 0;
+    int n = 0;
+    for (const Real y : top)  // the mean of the column tops within dx/2 of the median
+      if (std::abs(y - median) <= 0.5 * dx_) {
+        sum += y;
+        ++n;
+      }
+    return sum / n + 0.5 * dx_;
   }
 
   /// Area of particle i's cell [x - dx/2, x + dx/2]^2 inside r, over dx^2.
