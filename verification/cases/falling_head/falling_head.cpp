@@ -22,12 +22,14 @@ constexpr int Dim = 2;
 
 struct Sample {
   Real t = 0, level_up = 0, level_tail = 0, q = 0, porosity = 0;
+  Real i_interior = 0;  ///< -dH/dy between two slabs 0.05 m inside the sample's faces (H = p / (rho_w g) + y)
 };
 
 struct Run {
   Real k = 0.0, h0 = 0.0;  ///< permeability [m/s] and initial head [m]
   std::vector<Sample> series{};
   Real max_k_error = 0.0, mean_k = 0.0;  ///< over output times after the start-up
+  Real max_k_interior_error = 0.0;       ///< the same with the interior gradient (diagnostic)
   std::vector<Real> is{}, qs{};          ///< (i, q) at those output times, for the q-i line
   Real q_max = 0.0;
   Real decay = 0.0, drop = 0.0;                   ///< fitted d ln h / dt, and 1 - h_end / h_0
@@ -132,6 +134,11 @@ class FallingHead final : public Case {
                      "-", "the skeleton stays in place (REFERENCE.md); no particle moves half a spacing");
       checks.info(fmt::format("mean k_sph / k, {}", tag), r.mean_k / r.k, "-",
                   fmt::format("{} output times", r.series.size()));
+      checks.info(fmt::format("max |q / (k i_interior) - 1| over output times t >= {} s, {}", skip_, tag),
+                  r.max_k_interior_error, "-",
+                  fmt::format("diagnostic: i_interior from the pore pressure {} m inside the sample's faces (at one "
+                              "instant, not averaged), leaving out the head taken by the porosity ramps there",
+                              interior_inset));
       checks.info(fmt::format("tail rise / standpipe fall x W_t/W_s, {}", tag), r.volume_balance, "-",
                   "1 if the water's volume is conserved (levels from the top particle row; resolution ~1 mm)");
       checks.info(fmt::format("settlement of the sample's top, {}", tag), r.settlement, "m",
@@ -228,8 +235,30 @@ class FallingHead final : public Case {
     std::tie(out.q, out.porosity) = measure_flux(sim);
     out.level_up = level(sim.fluids()[0].particles, sample_[0], sample_[2]);
     out.level_tail = level(sim.fluids()[0].particles, tail_[0], tail_[1]);
+    out.i_interior = interior_gradient(sim);
     return out;
   }
+
+  /// Inside the sample, away from the porosity ramps at its faces: the total head's mean fall per unit length
+  /// between two slabs two spacings thick, centred `interior_inset` inside the top and bottom faces (diagnostic: the
+  /// gradient that drives the flux, against i = h / L, which includes the faces).
+  Real interior_gradient(const Simulation<Dim>& sim) const {
+    const auto& w = sim.fluids()[0].particles;
+    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = 2.0 * sim.h();
+    const Real y_top = sample_[3] - interior_inset, y_bot = sample_[1] + interior_inset;
+    Real h_top = 0, h_bot = 0;
+    int n_top = 0, n_bot = 0;
+    for (Index i = 0; i < w.size(); ++i) {
+      const Vec<Dim>& x = w.x[i];
+      if (!(x[0] > sample_[0] + margin && x[0] < sample_[2] - margin)) continue;
+      const Real H = w.pressure[i] / rho_g + x[1];
+      if (std::abs(x[1] - y_top) < dx_) h_top += H, ++n_top;
+      if (std::abs(x[1] - y_bot) < dx_) h_bot += H, ++n_bot;
+    }
+    if (n_top == 0 || n_bot == 0) return std::nan("");
+    return (h_top / n_top - h_bot / n_bot) / (y_top - y_bot);
+  }
+  static constexpr Real interior_inset = 0.05;  ///< m, beyond the ~2h-wide porosity ramp at each face
 
   /// Darcy flux (downwards positive) q = n (v_w - v_s), averaged over the middle section, and the mean n there.
   std::pair<Real, Real> measure_flux(const Simulation<Dim>& sim) const {
@@ -322,6 +351,7 @@ class FallingHead final : public Case {
       const Real ksph = smp.q / i;
       sum_k += ksph;
       r.max_k_error = std::max(r.max_k_error, std::abs(ksph / r.k - 1.0));
+      r.max_k_interior_error = std::max(r.max_k_interior_error, std::abs(smp.q / (r.k * smp.i_interior) - 1.0));
       r.q_max = std::max(r.q_max, std::abs(smp.q));
     }
     r.mean_k = sum_k / static_cast<Real>(is.size());
@@ -336,11 +366,11 @@ class FallingHead final : public Case {
     std::ofstream csv(ctx.out_dir / fmt::format("series_{}.csv", k));
     csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k,
                        r.h0, dx_, L_, Ws_, Wt_)
-        << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity\n";
+        << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity,i_interior\n";
     for (const auto& smp : r.series) {
       const Real h = smp.level_up - smp.level_tail;
-      csv << fmt::format("{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
-                         smp.q / (h / L_), smp.porosity);
+      csv << fmt::format("{},{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
+                         smp.q / (h / L_), smp.porosity, smp.i_interior);
     }
     std::ofstream pc(ctx.out_dir / fmt::format("particles_{}.csv", k));
     pc << fmt::format(
