@@ -62,6 +62,7 @@ struct CoupledRun {
   bool control = false;  ///< the no-heave control
   std::vector<HeaveSample> series{};
   std::string stopped{};                  ///< the solver's message if the run stopped early
+  int recycled = 0;                       ///< water particles moved from the downstream surface to the upstream one
   Real strain_max = 0;                    ///< largest accumulated plastic shear strain at the end
   Vec<Dim> strain_at = Vec<Dim>::Zero();  ///< centroid of the most-strained particles at the end
   std::size_t strain_count = 0;           ///< how many particles that centroid is over
@@ -114,6 +115,7 @@ class SheetPileSeepage final : public Case {
     strain_fraction_ = cc.real("strain_fraction", io::Bounds::half_open(0.0, 1.0));
     const Real control_safety = cc.real("control_safety", io::Bounds::positive());
     coupled_every_ = cc.real("series_every", io::Bounds::positive());
+    hold_every_ = cc.real("hold_levels_every", io::Bounds::non_negative());
     for (const Real t : cc.reals("snapshots", io::Bounds::non_negative())) snapshot_times_.push_back(t);
     const Real dx = tier.real("dx", io::Bounds::positive());
     end_ = tier.real("end", io::Bounds::positive());
@@ -244,12 +246,21 @@ class SheetPileSeepage final : public Case {
                        ++next_snapshot;
                      }
                    }});
+    auto progress = [&](const ProgressInfo& pi) {
+      ctx.progress((static_cast<double>(k) + pi.time / coupled_end_) / static_cast<double>(coupled_.size()),
+                   fmt::format("{}: t = {:.2f} / {} s, {:.0f} steps/s, {} particles recycled", tag, pi.time,
+                               coupled_end_, pi.steps_per_second, r.recycled));
+    };
     try {
-      run_until<Dim>(sim, coupled_end_, obs, [&](const ProgressInfo& pi) {
-        ctx.progress((static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(coupled_.size()),
-                     fmt::format("{}: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s", tag, pi.time, pi.end_time,
-                                 pi.steps_per_second, pi.eta_seconds));
-      });
+      if (hold_every_ > 0.0) {  // in stretches of hold_every, the levels restored between them
+        bool first = true;
+        while (sim.time() < coupled_end_ - 1e-9) {
+          run_until<Dim>(sim, std::min(coupled_end_, sim.time() + hold_every_), obs, progress, first);
+          first = false;
+          r.recycled += hold_levels(sim, down0_ + r.head);
+        }
+      } else
+        run_until<Dim>(sim, coupled_end_, obs, progress);
     } catch (const SimulationError& e) {  // keep what was measured; the checks report the stop
       r.stopped = e.what();
       sim.restore_last_good();
@@ -270,6 +281,56 @@ class SheetPileSeepage final : public Case {
         D_);
     for (const auto& h : r.series)
       csv << fmt::format("{},{},{},{},{},{}\n", h.t, h.near, h.far, h.upstream, h.strain, h.head);
+  }
+
+  /// Holds both free surfaces (REFERENCE.md case 5: the head is constant), as an overflow weir downstream that
+  /// feeds the reservoir upstream: free-water particles whose centre has risen above the downstream level are moved,
+  /// highest first, onto the lowest columns of the upstream reservoir while the new particle sits at or below
+  /// `upstream_level` (so both surfaces stay within dx/2 of their levels);
+  /// each takes the mean velocity of the upstream surface row and the free-surface density rho0. Mass is conserved
+  /// (the same particles); returns how many were moved.
+  int hold_levels(Simulation<Dim>& sim, Real upstream_level) const {
+    auto& F = sim.fluids()[0];
+    auto& w = F.particles;
+    const Real m_free = rho_w_ * dx_ * dx_;
+    const auto columns = static_cast<std::size_t>(std::round((pile_[0] - soil_.x0) / dx_));
+    std::vector<Real> top(columns, -1e300);
+    std::vector<Index> top_particle(columns, -1);
+    for (Index i = 0; i < w.size(); ++i) {
+      const Real x = w.x[i][0];
+      if (!(x > soil_.x0 && x < pile_[0])) continue;
+      const auto c = std::min(columns - 1, static_cast<std::size_t>((x - soil_.x0) / dx_));
+      if (w.x[i][1] > top[c]) {
+        top[c] = w.x[i][1];
+        top_particle[c] = i;
+      }
+    }
+    Vec<Dim> v_surface = Vec<Dim>::Zero();
+    int n_surface = 0;
+    for (const Index i : top_particle)
+      if (i >= 0) {
+        v_surface += w.v[i];
+        ++n_surface;
+      }
+    if (n_surface > 0) v_surface /= n_surface;
+    std::vector<Index> spill;
+    for (Index i = 0; i < w.size(); ++i)
+      if (w.x[i][0] > pile_[1] && w.x[i][0] < soil_.x1 && w.x[i][1] > down0_ + 1e-9 && F.porosity_of(i) > 0.999 &&
+          std::abs(w.mass[i] / m_free - 1.0) < 1e-9)
+        spill.push_back(i);
+    std::sort(spill.begin(), spill.end(), [&](Index a, Index b) { return w.x[a][1] > w.x[b][1]; });
+    int moved = 0;
+    for (const Index i : spill) {
+      const auto c = static_cast<std::size_t>(std::min_element(top.begin(), top.end()) - top.begin());
+      const Real y = top[c] + dx_;
+      if (y > upstream_level + 1e-9) break;  // the reservoir is full (its surface within dx/2 of the level)
+      w.x[i] = Vec<Dim>(soil_.x0 + (static_cast<Real>(c) + 0.5) * dx_, y);
+      w.v[i] = v_surface;
+      w.rho[i] = F.water.density(0.0);
+      top[c] = y;
+      ++moved;
+    }
+    return moved;
   }
 
   std::string coupled_tag(const CoupledRun& r) const {
@@ -461,7 +522,11 @@ class SheetPileSeepage final : public Case {
                 "negative: the upstream surface settles under the downward seepage force");
     if (!r.series.empty())
       checks.info(fmt::format("head difference at the end, {}", tag), r.series.back().head, "m",
-                  fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
+                  hold_every_ > 0.0
+                      ? fmt::format("{:.4g} m at the start; levels held every {} s, {} water particles recycled from "
+                                    "the downstream surface to the upstream one",
+                                    r.head, hold_every_, r.recycled)
+                      : fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
   }
 
   /// Level of the free surface over x in (x0, x1): in each column of width dx the highest particle; the mean of
@@ -633,7 +698,7 @@ class SheetPileSeepage final : public Case {
   std::vector<Level> levels_;
   std::vector<CoupledRun> coupled_;
   Real coupled_dt_ = 0, coupled_end_ = 0, heave_min_ = 0, control_max_ = 0, tip_distance_ = 0, coupled_every_ = 0;
-  Real strain_fraction_ = 0;
+  Real strain_fraction_ = 0, hold_every_ = 0;
   std::vector<Real> snapshot_times_;
 };
 
