@@ -287,12 +287,12 @@ class SheetPileSeepage final : public Case {
   /// feeds the reservoir upstream: free-water particles whose centre has risen above the downstream level are moved,
   /// highest first, onto the lowest columns of the upstream reservoir while the new particle sits at or below
   /// `upstream_level` (so both surfaces stay within dx/2 of their levels);
-  /// each takes the mean velocity of the upstream surface row and the free-surface density rho0. Mass is conserved
-  /// (the same particles); returns how many were moved.
+  /// each takes the mean velocity of the upstream surface row and the free-surface density rho0 (and keeps its mass:
+  /// water of the soil's surface ramp carries n_a rho0 dx^2). Mass is conserved (the same particles); returns how
+  /// many were moved.
   int hold_levels(Simulation<Dim>& sim, Real upstream_level) const {
     auto& F = sim.fluids()[0];
     auto& w = F.particles;
-    const Real m_free = rho_w_ * dx_ * dx_;
     const auto columns = static_cast<std::size_t>(std::round((pile_[0] - soil_.x0) / dx_));
     std::vector<Real> top(columns, -1e300);
     std::vector<Index> top_particle(columns, -1);
@@ -314,9 +314,8 @@ class SheetPileSeepage final : public Case {
       }
     if (n_surface > 0) v_surface /= n_surface;
     std::vector<Index> spill;
-    for (Index i = 0; i < w.size(); ++i)
-      if (w.x[i][0] > pile_[1] && w.x[i][0] < soil_.x1 && w.x[i][1] > down0_ + 1e-9 && F.porosity_of(i) > 0.999 &&
-          std::abs(w.mass[i] / m_free - 1.0) < 1e-9)
+    for (Index i = 0; i < w.size(); ++i)  // free water (not the pore water of a heaved soil) above the level
+      if (w.x[i][0] > pile_[1] && w.x[i][0] < soil_.x1 && w.x[i][1] > down0_ + 1e-9 && F.porosity_of(i) > 0.9)
         spill.push_back(i);
     std::sort(spill.begin(), spill.end(), [&](Index a, Index b) { return w.x[a][1] > w.x[b][1]; });
     int moved = 0;
