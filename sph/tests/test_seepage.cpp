@@ -95,29 +95,44 @@ TEST(Seepage, PoreWaterTakesThePorosityAndApparentDensity) {
   }
 }
 
-TEST(Seepage, DragObeysNewtonsThirdLawToRoundOff) {
-  auto sim = make(periodic_scene(""));
-  // Disorder the two sets and give them different velocities, so every pair has its own weight.
-  auto& w = sim->fluids()[0].particles;
-  auto& s = sim->soils()[0].particles;
+// Disorder the two sets and give them different velocities, so every water-soil pair has its own weight.
+void disorder(Simulation<2>& sim) {
+  auto& w = sim.fluids()[0].particles;
+  auto& s = sim.soils()[0].particles;
   for (Index i = 0; i < w.size(); ++i) {
-    w.x[i] = sim->domain().wrap(w.x[i] + Vec<2>(0.002 * std::sin(1.7 * i), 0.002 * std::cos(2.3 * i)));
+    w.x[i] = sim.domain().wrap(w.x[i] + Vec<2>(0.002 * std::sin(1.7 * i), 0.002 * std::cos(2.3 * i)));
     w.v[i] = Vec<2>(0.01 * std::sin(0.9 * i), -0.02 + 0.005 * std::cos(1.1 * i));
   }
   for (Index i = 0; i < s.size(); ++i) s.v[i] = Vec<2>(0.003 * std::cos(0.7 * i), 0.004 * std::sin(1.3 * i));
-  sim->step();
+}
+
+struct DragMomentum {
   Vec<2> on_water = Vec<2>::Zero(), on_soil = Vec<2>::Zero();
-  Real scale = 0.0;
-  const auto& fw = sim->fluids()[0];
-  const auto& fs = sim->soils()[0];
-  for (Index i = 0; i < w.size(); ++i) {
-    on_water += w.mass[i] * fw.drag[static_cast<std::size_t>(i)];
-    scale += w.mass[i] * fw.drag[static_cast<std::size_t>(i)].norm();
+  Real scale = 0.0;  ///< sum of |m a_drag| over the water
+};
+
+// The momentum the last step's drag gave each set.
+DragMomentum drag_momentum(const Simulation<2>& sim) {
+  DragMomentum d;
+  const auto& fw = sim.fluids()[0];
+  const auto& fs = sim.soils()[0];
+  for (Index i = 0; i < fw.particles.size(); ++i) {
+    d.on_water += fw.particles.mass[i] * fw.drag[static_cast<std::size_t>(i)];
+    d.scale += fw.particles.mass[i] * fw.drag[static_cast<std::size_t>(i)].norm();
   }
-  for (Index i = 0; i < s.size(); ++i) on_soil += s.mass[i] * fs.drag[static_cast<std::size_t>(i)];
-  ASSERT_GT(scale, 0.0);
-  EXPECT_LT((on_water + on_soil).norm(), 1e-12 * scale);
-  EXPECT_GT(on_water.norm(), 1e-3 * scale);  // the drag is not zero by symmetry
+  for (Index i = 0; i < fs.particles.size(); ++i)
+    d.on_soil += fs.particles.mass[i] * fs.drag[static_cast<std::size_t>(i)];
+  return d;
+}
+
+TEST(Seepage, DragObeysNewtonsThirdLawToRoundOff) {
+  auto sim = make(periodic_scene(""));
+  disorder(*sim);
+  sim->step();
+  const auto d = drag_momentum(*sim);
+  ASSERT_GT(d.scale, 0.0);
+  EXPECT_LT((d.on_water + d.on_soil).norm(), 1e-12 * d.scale);
+  EXPECT_GT(d.on_water.norm(), 1e-3 * d.scale);  // the drag is not zero by symmetry
 }
 
 TEST(Seepage, SteadyFlowThroughAFixedSkeletonIsDarcy) {
@@ -182,13 +197,9 @@ TEST(Seepage, SemiImplicitDragIsDarcyAboveTheExplicitLimit) {
 TEST(Seepage, SemiImplicitDragObeysNewtonsThirdLawAndDampsTheRelativeVelocity) {
   // A free skeleton (mass ratio n rho_w / rho_s = 0.25: stable at any step) and water moving against it.
   auto sim = make(with_drag("", "2e-5", "semi_implicit"));
-  auto& w = sim->fluids()[0].particles;
-  auto& s = sim->soils()[0].particles;
-  for (Index i = 0; i < w.size(); ++i) {
-    w.x[i] = sim->domain().wrap(w.x[i] + Vec<2>(0.002 * std::sin(1.7 * i), 0.002 * std::cos(2.3 * i)));
-    w.v[i] = Vec<2>(0.01 * std::sin(0.9 * i), -0.02 + 0.005 * std::cos(1.1 * i));
-  }
-  for (Index i = 0; i < s.size(); ++i) s.v[i] = Vec<2>(0.003 * std::cos(0.7 * i), 0.004 * std::sin(1.3 * i));
+  disorder(*sim);
+  const auto& w = sim->fluids()[0].particles;
+  const auto& s = sim->soils()[0].particles;
   auto relative = [&] {  // mean |v_w - v_s| through the momentum of each set
     Vec<2> mw = Vec<2>::Zero(), ms = Vec<2>::Zero();
     Real Mw = 0, Ms = 0;
@@ -198,17 +209,9 @@ TEST(Seepage, SemiImplicitDragObeysNewtonsThirdLawAndDampsTheRelativeVelocity) {
   };
   const Real r0 = relative();
   sim->step();
-  Vec<2> on_water = Vec<2>::Zero(), on_soil = Vec<2>::Zero();
-  Real scale = 0.0;
-  const auto& fw = sim->fluids()[0];
-  const auto& fs = sim->soils()[0];
-  for (Index i = 0; i < w.size(); ++i) {
-    on_water += w.mass[i] * fw.drag[static_cast<std::size_t>(i)];
-    scale += w.mass[i] * fw.drag[static_cast<std::size_t>(i)].norm();
-  }
-  for (Index i = 0; i < s.size(); ++i) on_soil += s.mass[i] * fs.drag[static_cast<std::size_t>(i)];
-  ASSERT_GT(scale, 0.0);
-  EXPECT_LT((on_water + on_soil).norm(), 1e-12 * scale);
+  const auto d = drag_momentum(*sim);
+  ASSERT_GT(d.scale, 0.0);
+  EXPECT_LT((d.on_water + d.on_soil).norm(), 1e-12 * d.scale);
   for (int k = 0; k < 50; ++k) sim->step();
   // Explicit drag at dt = 3.9 relaxation times would grow the relative velocity by |1 - 4.9| per step; here it
   // falls to 1 % of its start (measured 0.0098 r0; what remains is driven by the disordered water's pressure).

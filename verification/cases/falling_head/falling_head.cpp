@@ -4,6 +4,7 @@
 /// origin; ln h(t) must fall with the slope of Darcy's law; water mass is conserved and the skeleton stays put.
 #include "cases.hpp"
 #include "convergence.hpp"
+#include "reservoir.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/scheme/driver.hpp>
@@ -162,22 +163,6 @@ class FallingHead final : public Case {
     return s / n + 0.5 * dx_;
   }
 
-  /// Starts the standpipe at `level` (at or below the case file's block): its water above is removed.
-  void lower_standpipe(Simulation<Dim>& sim, Real level) const {
-    auto& F = sim.fluids()[0];
-    const auto& w = F.particles;
-    ParticleSet<Dim> kept(w.name());
-    std::vector<Real> porosity;
-    for (Index i = 0; i < w.size(); ++i) {
-      if (w.x[i][0] < sample_[2] && w.x[i][1] > level) continue;
-      const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
-      kept.id[static_cast<std::size_t>(j)] = w.id[i];  // the original index, as error messages name it
-      porosity.push_back(F.porosity[static_cast<std::size_t>(i)]);
-    }
-    F.particles = std::move(kept);
-    F.porosity = std::move(porosity);
-  }
-
   /// The steady Darcy flow of the initial head: q0 = k i0 down the standpipe (pore velocity q0 / n in the
   /// sample), up the tail pipe at q0 W_s / W_t, and in the chamber of height H below the plate the
   /// divergence-free field that turns it: u = q0 W_s (x - x0) / (W_s H) under the sample, q0 W_s / H under the
@@ -291,7 +276,7 @@ class FallingHead final : public Case {
     auto scene = io::build_scene<Dim>(*config_, dx_);
     auto& sim = *scene.sim;
     sim.soils()[0].seepage.permeability = r.k;
-    lower_standpipe(sim, tail0_ + r.h0);
+    drain_above(sim.fluids()[0], sample_[2], tail0_ + r.h0, dx_);  // the standpipe starts at h0
     initial_state(sim, r);
     sim.initialise();
     const auto& w = sim.fluids()[0].particles;

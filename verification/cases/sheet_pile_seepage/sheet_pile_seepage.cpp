@@ -7,6 +7,7 @@
 /// against heave at the paper's head.
 #include "cases.hpp"
 #include "convergence.hpp"
+#include "reservoir.hpp"
 #include "steady_seepage.hpp"
 
 #include <sph/io/scene.hpp>
@@ -194,7 +195,7 @@ class SheetPileSeepage final : public Case {
     sim.set_time_step(coupled_dt_);
     auto& S = sim.soils()[0];
     S.fixed = false;
-    lower_upstream(sim, down0_ + r.head);
+    drain_above(sim.fluids()[0], pile_[0], down0_ + r.head, dx_);  // the upstream reservoir starts at h
     initial_state(sim, down0_ + r.head);
     // Geostatic effective stress under the buoyant weight: sigma'_v = -gamma' d, sigma'_h = K0 sigma'_v.
     const Real n = S.seepage.porosity;
@@ -293,18 +294,10 @@ class SheetPileSeepage final : public Case {
   int hold_levels(Simulation<Dim>& sim, Real upstream_level) const {
     auto& F = sim.fluids()[0];
     auto& w = F.particles;
-    const auto columns = static_cast<std::size_t>(std::round((pile_[0] - soil_.x0) / dx_));
-    std::vector<Real> top(columns, -1e300);
-    std::vector<Index> top_particle(columns, -1);
-    for (Index i = 0; i < w.size(); ++i) {
-      const Real x = w.x[i][0];
-      if (!(x > soil_.x0 && x < pile_[0])) continue;
-      const auto c = std::min(columns - 1, static_cast<std::size_t>((x - soil_.x0) / dx_));
-      if (w.x[i][1] > top[c]) {
-        top[c] = w.x[i][1];
-        top_particle[c] = i;
-      }
-    }
+    const auto top_particle = column_tops(w, soil_.x0, pile_[0]);
+    std::vector<Real> top(top_particle.size(), -1e300);
+    for (std::size_t c = 0; c < top.size(); ++c)
+      if (top_particle[c] >= 0) top[c] = w.x[top_particle[c]][1];
     Vec<Dim> v_surface = Vec<Dim>::Zero();
     int n_surface = 0;
     for (const Index i : top_particle)
@@ -335,22 +328,6 @@ class SheetPileSeepage final : public Case {
   std::string coupled_tag(const CoupledRun& r) const {
     return fmt::format("{} run, h = {:.4g} m (F = {:.2f})", r.control ? "control" : "coupled", r.head,
                        critical_gradient() / (reference_.prism_gradient * r.head));
-  }
-
-  /// Starts the upstream reservoir at `level` (at or below the case file's): its water above is removed.
-  void lower_upstream(Simulation<Dim>& sim, Real level) const {
-    auto& F = sim.fluids()[0];
-    const auto& w = F.particles;
-    ParticleSet<Dim> kept(w.name(), ParticleKind::fluid);
-    std::vector<Real> porosity;
-    for (Index i = 0; i < w.size(); ++i) {
-      if (w.x[i][0] < pile_[0] && w.x[i][1] + 0.5 * dx_ > level + 1e-9) continue;  // rows reaching above it
-      const Index j = kept.add(w.x[i], w.mass[i], w.rho[i]);
-      kept.id[static_cast<std::size_t>(j)] = w.id[i];
-      porosity.push_back(F.porosity_of(i));
-    }
-    F.particles = std::move(kept);
-    F.porosity = std::move(porosity);
   }
 
   void run_level(Level& lv, const RunContext& ctx, std::size_t k) {
@@ -531,15 +508,9 @@ class SheetPileSeepage final : public Case {
   /// Level of the free surface over x in (x0, x1): in each column of width dx the highest particle; the mean of
   /// those within dx/2 of their median, plus dx/2 (a particle thrown up moves only its own column, and is left out).
   Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
-    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round((x1 - x0) / dx_)));
-    std::vector<Real> top(columns, -1e300);
-    for (Index i = 0; i < p.size(); ++i) {
-      const Real x = p.x[i][0];
-      if (!(x > x0 && x < x1)) continue;
-      const auto c = std::min(columns - 1, static_cast<std::size_t>((x - x0) / dx_));
-      top[c] = std::max(top[c], p.x[i][1]);
-    }
-    std::erase(top, -1e300);
+    std::vector<Real> top;
+    for (const Index i : column_tops(p, x0, x1))
+      if (i >= 0) top.push_back(p.x[i][1]);
     if (top.empty()) return std::nan("");
     std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(top.size() / 2), top.end());
     const Real median = top[top.size() / 2];
@@ -551,6 +522,19 @@ class SheetPileSeepage final : public Case {
         ++n;
       }
     return sum / n + 0.5 * dx_;
+  }
+
+  /// The highest particle of each column of width dx over x in (x0, x1), -1 where a column is empty.
+  std::vector<Index> column_tops(const ParticleSet<Dim>& p, Real x0, Real x1) const {
+    const auto columns = static_cast<std::size_t>(std::max(1.0, std::round((x1 - x0) / dx_)));
+    std::vector<Index> top(columns, -1);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Real x = p.x[i][0];
+      if (!(x > x0 && x < x1)) continue;
+      const auto c = std::min(columns - 1, static_cast<std::size_t>((x - x0) / dx_));
+      if (top[c] < 0 || p.x[i][1] > p.x[top[c]][1]) top[c] = i;
+    }
+    return top;
   }
 
   /// Area of particle i's cell [x - dx/2, x + dx/2]^2 inside r, over dx^2.
