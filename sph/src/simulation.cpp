@@ -328,19 +328,25 @@ void Simulation<Dim>::boundary_from_fluid() {
           for_each_particle(w.size(), [&](Index i) {
             Real sw = 0.0, sp = 0.0;
             Vec<Dim> srx = Vec<Dim>::Zero(), sv = Vec<Dim>::Zero();
-            for (std::size_t s = 0; s < fluids_.size(); ++s) {
-              const auto& f = fluids_[s].particles;
-              const Real* n = coupled_ ? fluids_[s].porosity.data() : nullptr;  // pore water: true density rho / n
-              const auto& nl = facing_fluid(b, s);
-              for_each_neighbor(nl, i, [&](Index j) {
-                const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
-                const Real Wij = W.W(xij.norm());
-                sw += Wij;
-                sp += f.pressure[j] * Wij;
-                srx += (n ? f.rho[j] / n[j] : f.rho[j]) * Wij * xij;
-                sv += f.v[j] * Wij;
-              });
-            }
+            auto gather = [&](auto&& list) {
+              for (std::size_t s = 0; s < fluids_.size(); ++s) {
+                const auto& f = fluids_[s].particles;
+                const Real* n = coupled_ ? fluids_[s].porosity.data() : nullptr;  // pore water: true density rho / n
+                for_each_neighbor(list(s), i, [&](Index j) {
+                  const Vec<Dim> xij = domain_.displacement(w.x[i], f.x[j]);
+                  const Real Wij = W.W(xij.norm());
+                  sw += Wij;
+                  sp += f.pressure[j] * Wij;
+                  srx += (n ? f.rho[j] / n[j] : f.rho[j]) * Wij * xij;
+                  sv += f.v[j] * Wij;
+                });
+              }
+            };
+            gather([&](std::size_t s) -> const NeighborList& { return facing_fluid(b, s); });
+            // A one-sided particle with no water on its own side (a pile's face above that side's water) serves
+            // the other side's water, which would otherwise see a wall row at zero pressure and leak into the pile.
+            if (sw == 0.0 && wall.one_sided)
+              gather([&](std::size_t s) -> const NeighborList& { return bf_[b][s]; });
             if (sw > 0.0) {
               // a_w = 0: boundary sets move at constant velocity.
               w.pressure[i] = (sp + gravity_.dot(srx)) / sw;

@@ -417,6 +417,23 @@ TEST(Simulation, OneSidedWallShowsEachFaceItsOwnSidesPressure) {
   EXPECT_NEAR(one->boundaries()[1].force[0], 147.15, 0.15 * 147.15);  // pushed towards +x, the low side
 }
 
+// Above the low side's water the low face has nothing to face: it then serves the high side's water (a row at
+// zero pressure there would let that water leak into the pile), with that water's hydrostatic pressure.
+TEST(Simulation, OneSidedWallAboveTheLowWaterServesTheHighSide) {
+  auto sim = make(thin_wall("one_sided = true"));
+  sim->step();
+  const auto& w = sim->boundaries()[1].particles;
+  int checked = 0;
+  for (Index i = 0; i < w.size(); ++i) {
+    const double y = w.x[i][1];
+    if (w.normal[i][0] < 0.0 || y < 0.10 + 0.03 || y > 0.20 - 0.03) continue;  // the low face, dry on its side
+    // Extrapolated across the pile (from 1.5 dx away rather than 0.5 dx): hydrostatic to within a few percent.
+    EXPECT_NEAR(w.pressure[i] / (1000.0 * 9.81 * (0.20 - y)), 1.0, 0.05) << "at y = " << y;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3);
+}
+
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
   const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
   std::filesystem::create_directories(dir);

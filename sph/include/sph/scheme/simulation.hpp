@@ -132,6 +132,8 @@ struct BoundarySet {
   /// every wall particle, so that one that strays into the structure is pushed back out; a particle within 2h
   /// of the far face (2 dx away behind a two-particle pile at h = 1.2 dx) therefore also reads that face's
   /// values, with a kernel gradient about a tenth of the near face's. The recorded force is over all pairs.
+  /// A particle with no water on its own side (a pile's face above that side's water level) extrapolates the
+  /// water's pressure and velocity from every side instead, so that it still holds back the water beyond it.
   bool one_sided = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
