@@ -345,8 +345,7 @@ void Simulation<Dim>::boundary_from_fluid() {
             gather([&](std::size_t s) -> const NeighborList& { return facing_fluid(b, s); });
             // A one-sided particle with no water on its own side (a pile's face above that side's water) serves
             // the other side's water, which would otherwise see a wall row at zero pressure and leak into the pile.
-            if (sw == 0.0 && wall.one_sided)
-              gather([&](std::size_t s) -> const NeighborList& { return bf_[b][s]; });
+            if (sw == 0.0 && wall.one_sided) gather([&](std::size_t s) -> const NeighborList& { return bf_[b][s]; });
             if (sw > 0.0) {
               // a_w = 0: boundary sets move at constant velocity.
               w.pressure[i] = (sp + gravity_.dot(srx)) / sw;
