@@ -51,6 +51,23 @@ Real Simulation<Dim>::max_speed() const {
 }
 
 template <int Dim>
+std::string Simulation<Dim>::fastest_particle() const {
+  Real best = -1.0;
+  std::string where = "no moving particles";
+  auto scan = [&](const auto& p) {
+    for (Index i = 0; i < p.size(); ++i)
+      if (const Real v = p.v[i].norm(); v > best) {
+        best = v;
+        where = fmt::format("the fastest particle is {} of set '{}' at ({}), |v| = {} m/s", i, p.name(),
+                            fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", "), v);
+      }
+  };
+  for (const auto& f : fluids_) scan(f.particles);
+  for (const auto& f : soils_) scan(f.particles);
+  return where;
+}
+
+template <int Dim>
 Real Simulation<Dim>::kinetic_energy() const {
   Real e = 0.0;
   for (const auto& f : fluids_)
@@ -68,8 +85,8 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
   for (const auto& f : fluids_) {
     const Real c0 = f.water.c0();
     tighten(lim, fac.cfl * h_ / (c0 + vmax), "CFL",
-            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s, max|v| = {} m/s ({})", fac.cfl, h_, c0,
-                        vmax, f.particles.name()));
+            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s of '{}', max|v| = {} m/s (all sets)",
+                        fac.cfl, h_, c0, f.particles.name(), vmax));
     if (f.water.nu() > 0.0)
       tighten(lim, fac.viscous * h_ * h_ / f.water.nu(), "viscous",
               fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
@@ -79,8 +96,9 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
     if (f.fixed) continue;  // a held skeleton's stress is frozen: no wave crosses it
     const Real c = f.sound_speed();
     tighten(lim, fac.cfl * h_ / (c + vmax), "CFL",
-            fmt::format("{} * h / (c + max|v|) with h = {} m, c = sqrt((K + 4G/3)/rho0) = {} m/s, max|v| = {} m/s ({})",
-                        fac.cfl, h_, c, vmax, f.particles.name()));
+            fmt::format("{} * h / (c + max|v|) with h = {} m, c = sqrt((K + 4G/3)/rho0) = {} m/s of '{}', max|v| = {} "
+                        "m/s (all sets)",
+                        fac.cfl, h_, c, f.particles.name(), vmax));
   }
   const Real g = gravity_.norm();
   if (!fluids_.empty())
@@ -931,8 +949,8 @@ void Simulation<Dim>::step() {
     if (dt_ > lim.dt)
       throw SimulationError(
           fmt::format("at step {}, t = {:.9g} s the time step dt = {} s exceeds the {} limit {:.6g} s "
-                      "= {}",
-                      step_, time_, dt_, lim.name, lim.dt, lim.detail));
+                      "= {}; {}",
+                      step_, time_, dt_, lim.name, lim.dt, lim.detail, fastest_particle()));
   }
   const Real dt = dt_;
   build_neighbors();

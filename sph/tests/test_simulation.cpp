@@ -203,6 +203,20 @@ TEST(Simulation, NonFiniteStateStopsWithParticleFieldStepAndTime) {
   EXPECT_EQ(sim->fluids()[0].particles.x[0], good[0]);
 }
 
+// A particle that speeds up until the fixed step breaks the CFL limit stops the run, and the message names it.
+TEST(Simulation, FastParticleBreakingTheCflLimitIsNamed) {
+  auto sim = make();
+  run_steps(*sim, 2);
+  sim->fluids()[0].particles.v[5] = sph::Vec<2>(0.0, 50.0);  // c0 = 20 m/s: the limit halves and more
+  try {
+    sim->step();
+    FAIL() << "a step above the CFL limit was taken";
+  } catch (const sph::SimulationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exceeds the CFL limit"));
+    EXPECT_THAT(e.what(), HasSubstr("the fastest particle is 5 of set 'water'"));
+  }
+}
+
 TEST(Simulation, ParticleLeavingTheDomainStopsTheRun) {
   auto sim = make();
   sim->fluids()[0].particles.x[3] = sph::Vec<2>(0.2, 0.45);  // above the domain's top at y = 0.40

@@ -203,6 +203,8 @@ class Simulation {
 
   Real kinetic_energy() const;
   Real max_speed() const;
+  /// Which particle is the fastest, where, and how fast (for error messages).
+  std::string fastest_particle() const;
 
  private:
   void boundary_from_fluid();
