@@ -53,13 +53,13 @@ Real Simulation<Dim>::max_speed() const {
 template <int Dim>
 std::string Simulation<Dim>::fastest_particle() const {
   Real best = -1.0;
-  std::string where = "no moving particles";
+  std::string where = "no particles";
   auto scan = [&](const auto& p) {
     for (Index i = 0; i < p.size(); ++i)
       if (const Real v = p.v[i].norm(); v > best) {
         best = v;
-        where = fmt::format("the fastest particle is {} of set '{}' at ({}), |v| = {} m/s", i, p.name(),
-                            fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", "), v);
+        where = fmt::format("the fastest particle is {} (id {}) of set '{}' at ({}), |v| = {} m/s", i, p.id[i],
+                            p.name(), fmt::join(p.x[i].data(), p.x[i].data() + Dim, ", "), v);
       }
   };
   for (const auto& f : fluids_) scan(f.particles);
@@ -85,8 +85,9 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
   for (const auto& f : fluids_) {
     const Real c0 = f.water.c0();
     tighten(lim, fac.cfl * h_ / (c0 + vmax), "CFL",
-            fmt::format("{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s of '{}', max|v| = {} m/s (all sets)",
-                        fac.cfl, h_, c0, f.particles.name(), vmax));
+            fmt::format(
+                "{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s of '{}', max|v| = {} m/s (all fluid and soil sets)",
+                fac.cfl, h_, c0, f.particles.name(), vmax));
     if (f.water.nu() > 0.0)
       tighten(lim, fac.viscous * h_ * h_ / f.water.nu(), "viscous",
               fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
@@ -97,7 +98,7 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
     const Real c = f.sound_speed();
     tighten(lim, fac.cfl * h_ / (c + vmax), "CFL",
             fmt::format("{} * h / (c + max|v|) with h = {} m, c = sqrt((K + 4G/3)/rho0) = {} m/s of '{}', max|v| = {} "
-                        "m/s (all sets)",
+                        "m/s (all fluid and soil sets)",
                         fac.cfl, h_, c, f.particles.name(), vmax));
   }
   const Real g = gravity_.norm();

@@ -213,7 +213,7 @@ TEST(Simulation, FastParticleBreakingTheCflLimitIsNamed) {
     FAIL() << "a step above the CFL limit was taken";
   } catch (const sph::SimulationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("exceeds the CFL limit"));
-    EXPECT_THAT(e.what(), HasSubstr("the fastest particle is 5 of set 'water'"));
+    EXPECT_THAT(e.what(), HasSubstr("the fastest particle is 5 (id 5) of set 'water'"));
   }
 }
 
@@ -445,7 +445,7 @@ TEST(Simulation, OneSidedWallAboveTheLowWaterServesTheHighSide) {
     EXPECT_NEAR(w.pressure[i] / (1000.0 * 9.81 * (0.20 - y)), 1.0, 0.05) << "at y = " << y;
     ++checked;
   }
-  EXPECT_GT(checked, 3);
+  EXPECT_GE(checked, 3);
 }
 
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {

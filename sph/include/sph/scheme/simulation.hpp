@@ -133,7 +133,9 @@ struct BoundarySet {
   /// of the far face (2 dx away behind a two-particle pile at h = 1.2 dx) therefore also reads that face's
   /// values, with a kernel gradient about a tenth of the near face's. The recorded force is over all pairs.
   /// A particle with no water on its own side (a pile's face above that side's water level) extrapolates the
-  /// water's pressure and velocity from every side instead, so that it still holds back the water beyond it.
+  /// water's pressure and velocity from every side instead, so that it still holds back the water beyond it
+  /// (the switch is abrupt: the first water particle on its own side takes over). The soil's stress and the
+  /// mixture's solid fraction have no such fallback.
   bool one_sided = false;
   Vec<Dim> force = Vec<Dim>::Zero();  ///< force the fluid exerts on the set [N per unit length in 2-D]
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
@@ -264,7 +266,8 @@ class Simulation {
   // fluid <- soil and soil <- fluid (built only when coupled).
   std::vector<std::vector<NeighborList>> fs_, sf_;
   // The rows of bf_ and bs_ that a one-sided boundary's particles extrapolate from (built only for those sets;
-  // the forces use the whole lists). `facing_fluid(b, s)` and `facing_soil(b, s)` pick the list to extrapolate from.
+  // the forces use the whole lists). `facing_fluid(b, s)` and `facing_soil(b, s)` pick the list to extrapolate from;
+  // a one-sided particle whose facing water row is empty extrapolates the water from bf_ (boundary_from_fluid).
   std::vector<std::vector<NeighborList>> bf_facing_, bs_facing_;
   const NeighborList& facing_fluid(std::size_t b, std::size_t s) const {
     return boundaries_[b].one_sided ? bf_facing_[b][s] : bf_[b][s];
