@@ -22,6 +22,7 @@
 #include <numeric>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace sph::verify {
 namespace {
@@ -64,6 +65,7 @@ struct CoupledRun {
   std::vector<HeaveSample> series{};
   std::string stopped{};                  ///< the solver's message if the run stopped early
   int recycled = 0;                       ///< water particles moved from the downstream surface to the upstream one
+  int added = 0;                          ///< free-water particles added upstream where the recycled ones fell short
   Real strain_max = 0;                    ///< largest accumulated plastic shear strain at the end
   Vec<Dim> strain_at = Vec<Dim>::Zero();  ///< centroid of the most-strained particles at the end
   std::size_t strain_count = 0;           ///< how many particles that centroid is over
@@ -249,8 +251,8 @@ class SheetPileSeepage final : public Case {
                    }});
     auto progress = [&](const ProgressInfo& pi) {
       ctx.progress((static_cast<double>(k) + pi.time / coupled_end_) / static_cast<double>(coupled_.size()),
-                   fmt::format("{}: t = {:.2f} / {} s, {:.0f} steps/s, {} particles recycled", tag, pi.time,
-                               coupled_end_, pi.steps_per_second, r.recycled));
+                   fmt::format("{}: t = {:.2f} / {} s, {:.0f} steps/s, {} particles recycled, {} added", tag, pi.time,
+                               coupled_end_, pi.steps_per_second, r.recycled, r.added));
     };
     try {
       if (hold_every_ > 0.0) {  // in stretches of hold_every, the levels restored between them
@@ -258,7 +260,9 @@ class SheetPileSeepage final : public Case {
         while (sim.time() < coupled_end_ - 1e-9) {
           run_until<Dim>(sim, std::min(coupled_end_, sim.time() + hold_every_), obs, progress, first);
           first = false;
-          r.recycled += hold_levels(sim, down0_ + r.head);
+          const auto [moved, added] = hold_levels(sim, down0_ + r.head);
+          r.recycled += moved;
+          r.added += added;
         }
       } else
         run_until<Dim>(sim, coupled_end_, obs, progress);
@@ -286,12 +290,15 @@ class SheetPileSeepage final : public Case {
 
   /// Holds both free surfaces (REFERENCE.md case 5: the head is constant), as an overflow weir downstream that
   /// feeds the reservoir upstream: free-water particles whose centre has risen above the downstream level are moved,
-  /// highest first, onto the lowest columns of the upstream reservoir while the new particle sits at or below
-  /// `upstream_level` (so both surfaces stay within dx/2 of their levels);
+  /// highest first, onto the lowest columns of the upstream reservoir (not the two beside the wall and the pile, and
+  /// at least 0.9 dx from any water particle) while the new particle sits at or below `upstream_level` (so both
+  /// surfaces stay within dx/2 of their levels);
   /// each takes the mean velocity of the upstream surface row and the free-surface density rho0 (and keeps its mass:
-  /// water of the soil's surface ramp carries n_a rho0 dx^2). Mass is conserved (the same particles); returns how
-  /// many were moved.
-  int hold_levels(Simulation<Dim>& sim, Real upstream_level) const {
+  /// water of the soil's surface ramp carries n_a rho0 dx^2). Where they do not fill the reservoir to its level (the
+  /// heaving soil takes water into its pores), new free-water particles (rho0 dx^2) are added the same way: the
+  /// reservoir is an open constant-head tank, so the water in the domain is not of constant mass. Returns how many
+  /// particles were moved and how many added.
+  std::pair<int, int> hold_levels(Simulation<Dim>& sim, Real upstream_level) const {
     auto& F = sim.fluids()[0];
     auto& w = F.particles;
     const auto top_particle = column_tops(w, soil_.x0, pile_[0]);
@@ -311,18 +318,42 @@ class SheetPileSeepage final : public Case {
       if (w.x[i][0] > pile_[1] && w.x[i][0] < soil_.x1 && w.x[i][1] > down0_ + 1e-9 && F.porosity_of(i) > 0.9)
         spill.push_back(i);
     std::sort(spill.begin(), spill.end(), [&](Index a, Index b) { return w.x[a][1] > w.x[b][1]; });
+    // The next place on the upstream surface: dx above the lowest column top (the columns beside the wall and the
+    // pile left out: a particle dropped there was pushed into them), at least 0.9 dx from every water particle;
+    // none once the reservoir is full (its surface within dx/2 of the level).
+    auto next_place = [&]() -> std::optional<std::pair<std::size_t, Vec<Dim>>> {
+      std::vector<std::size_t> order;
+      for (std::size_t c = 1; c + 1 < top.size(); ++c)
+        if (top[c] > -1e299) order.push_back(c);
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return top[a] < top[b]; });
+      for (const std::size_t c : order) {
+        const Vec<Dim> x(soil_.x0 + (static_cast<Real>(c) + 0.5) * dx_, top[c] + dx_);
+        if (x[1] > upstream_level + 1e-9) return std::nullopt;
+        bool clear = true;
+        for (Index j = 0; j < w.size() && clear; ++j) clear = (w.x[j] - x).norm() >= 0.9 * dx_;
+        if (clear) return std::make_pair(c, x);
+      }
+      return std::nullopt;
+    };
+    const Real rho0 = F.water.density(0.0);
     int moved = 0;
     for (const Index i : spill) {
-      const auto c = static_cast<std::size_t>(std::min_element(top.begin(), top.end()) - top.begin());
-      const Real y = top[c] + dx_;
-      if (y > upstream_level + 1e-9) break;  // the reservoir is full (its surface within dx/2 of the level)
-      w.x[i] = Vec<Dim>(soil_.x0 + (static_cast<Real>(c) + 0.5) * dx_, y);
+      const auto place = next_place();
+      if (!place) break;
+      w.x[i] = place->second;
       w.v[i] = v_surface;
-      w.rho[i] = F.water.density(0.0);
-      top[c] = y;
+      w.rho[i] = rho0;
+      top[place->first] = place->second[1];
       ++moved;
     }
-    return moved;
+    int added = 0;
+    while (const auto place = next_place()) {  // the inflow: top the reservoir up to its level
+      const Index i = w.add(place->second, rho0 * std::pow(dx_, Dim), rho0);
+      w.v[i] = v_surface;
+      top[place->first] = place->second[1];
+      ++added;
+    }
+    return {moved, added};
   }
 
   std::string coupled_tag(const CoupledRun& r) const {
@@ -500,8 +531,8 @@ class SheetPileSeepage final : public Case {
       checks.info(fmt::format("head difference at the end, {}", tag), r.series.back().head, "m",
                   hold_every_ > 0.0
                       ? fmt::format("{:.4g} m at the start; levels held every {} s, {} water particles recycled from "
-                                    "the downstream surface to the upstream one",
-                                    r.head, hold_every_, r.recycled)
+                                    "the downstream surface to the upstream one, {} added upstream",
+                                    r.head, hold_every_, r.recycled, r.added)
                       : fmt::format("{:.4g} m at the start: the reservoirs are not held at constant levels", r.head));
   }
 
