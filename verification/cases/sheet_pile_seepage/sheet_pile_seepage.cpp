@@ -336,21 +336,22 @@ class SheetPileSeepage final : public Case {
       return std::nullopt;
     };
     const Real rho0 = F.water.density(0.0);
+    auto put = [&](Index i, const std::pair<std::size_t, Vec<Dim>>& place) {  // particle i onto the surface there
+      w.x[i] = place.second;
+      w.v[i] = v_surface;
+      w.rho[i] = rho0;
+      top[place.first] = place.second[1];
+    };
     int moved = 0;
     for (const Index i : spill) {
       const auto place = next_place();
       if (!place) break;
-      w.x[i] = place->second;
-      w.v[i] = v_surface;
-      w.rho[i] = rho0;
-      top[place->first] = place->second[1];
+      put(i, *place);
       ++moved;
     }
     int added = 0;
     while (const auto place = next_place()) {  // the inflow: top the reservoir up to its level
-      const Index i = w.add(place->second, rho0 * std::pow(dx_, Dim), rho0);
-      w.v[i] = v_surface;
-      top[place->first] = place->second[1];
+      put(w.add(place->second, rho0 * std::pow(dx_, Dim), rho0), *place);
       ++added;
     }
     return {moved, added};
