@@ -22,6 +22,7 @@ constexpr Real kPrandtl = 2.0 + std::numbers::pi;  // N_c of a strip footing on 
 
 struct Run {
   Real c = 0.0, dx = 0.0;
+  Real alpha = 0.0, beta = 0.0;    ///< the soil's artificial viscosity in this run (scaled with c)
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Index particles = 0;
   std::string stopped;    ///< the solver's message if the push stopped early (empty: it reached the end)
@@ -42,6 +43,7 @@ class BearingCapacityClay final : public Case {
     const auto chk = config.table("check");
     B_ = chk.real("footing_width", io::Bounds::positive());
     E_over_c_ = chk.real("E_over_c", io::Bounds::positive());
+    c_ref_ = chk.real("viscosity_c_ref", io::Bounds::positive());
     window_ = footing::read_window(chk);
     tol_ = chk.real("tolerance", io::Bounds::positive());
     fine_tol_ = chk.real("fine_tolerance", io::Bounds::positive());
@@ -77,9 +79,9 @@ class BearingCapacityClay final : public Case {
                       "s/B", run.stopped);
     for (const auto& r : runs_)
       checks.info(fmt::format("q_u / c, c = {} kPa", r.c / 1e3), r.q_u / r.c, "-",
-                  fmt::format("Prandtl 5.142; {} particles; the soil's -sigma_yy just below the footing (the "
-                              "paper's 'mean stress below the footing') gives {:.3f}",
-                              r.particles, r.q_u_soil / r.c));
+                  fmt::format("Prandtl 5.142; {} particles; alpha = {:.4g}, beta = {:.4g}; the soil's -sigma_yy just "
+                              "below the footing (the paper's 'mean stress below the footing') gives {:.3f}",
+                              r.particles, r.alpha, r.beta, r.q_u_soil / r.c));
     if (refinement_.empty()) return;
     std::vector<const Run*> levels{&runs_.front()};
     for (const auto& r : refinement_) levels.push_back(&r);
@@ -110,12 +112,20 @@ class BearingCapacityClay final : public Case {
     auto params = base_;
     params.c = r.c;
     params.E = E_over_c_ * r.c;
-    sim.soils()[0].material = DruckerPrager(params);
+    auto& soil = sim.soils()[0];
+    soil.material = DruckerPrager(params);
+    // Similarity of the artificial viscosity (case.toml, [check] viscosity_c_ref): its stresses rho alpha c_p h |grad v|
+    // (c_p ~ sqrt(E) ~ sqrt(c)) and rho beta (h |grad v|)^2 stay the same fraction of c for every cohesion.
+    soil.alpha *= std::sqrt(r.c / c_ref_);
+    soil.beta *= r.c / c_ref_;
+    r.alpha = soil.alpha;
+    r.beta = soil.beta;
     sim.initialise();
     r.particles = sim.soils()[0].particles.size();
     if (!(sim.boundaries().back().velocity[1] < 0.0))
       config_->fail("boundary", "the footing (last [[boundary]]) must move down: velocity[1] < 0");
-    const std::string header = fmt::format("bearing capacity, c = {} Pa, E = {} Pa", r.c, params.E);
+    const std::string header =
+        fmt::format("bearing capacity, c = {} Pa, E = {} Pa, alpha = {:.4g}, beta = {:.4g}", r.c, params.E, r.alpha, r.beta);
     const auto snap = snapshot ? ctx.out_dir / fmt::format("particles_{}.csv", k) : std::filesystem::path{};
     const auto series = footing::push(
         sim, 0.0, scene.output.end_time, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_, header,
@@ -134,7 +144,7 @@ class BearingCapacityClay final : public Case {
 
   std::optional<io::Config> config_;
   DruckerPragerParams base_;
-  Real B_ = 0, E_over_c_ = 0, tol_ = 0, fine_tol_ = 0, snapshot_at_ = 0;
+  Real B_ = 0, E_over_c_ = 0, c_ref_ = 0, tol_ = 0, fine_tol_ = 0, snapshot_at_ = 0;
   std::vector<Real> window_;
   std::vector<Run> runs_, refinement_;
 };
