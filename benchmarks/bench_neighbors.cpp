@@ -92,7 +92,7 @@ void counters(benchmark::State& state, Index particles, Index entries) {
   state.counters["threads"] = static_cast<double>(state.range(2));
 }
 
-/// CellList construction + build_neighbors, every iteration.
+/// CellList construction + build_neighbors into a new list, every iteration (counts the rows, then writes them).
 template <int Dim>
 void BM_NeighborBuild(benchmark::State& state) {
   const auto lat = make_lattice<Dim>(state.range(0), 0.1 * static_cast<Real>(state.range(1)));
@@ -106,6 +106,24 @@ void BM_NeighborBuild(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   counters(state, static_cast<Index>(lat.x.size()), entries);
+}
+
+/// Rebinning and rebuilding into the same cell list and neighbour list, every iteration: what a time step does
+/// (the list's rows are written in place, in regions sized from its previous rows).
+template <int Dim>
+void BM_NeighborRebuild(benchmark::State& state) {
+  const auto lat = make_lattice<Dim>(state.range(0), 0.1 * static_cast<Real>(state.range(1)));
+  set_threads(static_cast<int>(state.range(2)));
+  sph::CellList<Dim> cells(lat.domain, lat.radius, lat.x);
+  sph::NeighborList nl;
+  cells.build_neighbors(lat.x, nl);
+  for (auto _ : state) {
+    cells.rebin(lat.x);
+    cells.build_neighbors(lat.x, nl);
+    benchmark::DoNotOptimize(nl.ids().data());
+    benchmark::ClobberMemory();
+  }
+  counters(state, static_cast<Index>(lat.x.size()), nl.total());
 }
 
 /// for_each_pair summing m W(r_ij) into rho_i (the generic pair form).
@@ -156,6 +174,7 @@ void register_dim() {
     for (int64_t ratio10 : {12, 15}) {
       // Build and both iteration kinds of one configuration together, so the cached list is reused.
       for (auto [name, fn] : {std::pair{"NeighborBuild/", &BM_NeighborBuild<Dim>},
+                              std::pair{"NeighborRebuild/", &BM_NeighborRebuild<Dim>},
                               std::pair{"NeighborIteratePairs/", &BM_NeighborIteratePairs<Dim>},
                               std::pair{"NeighborIterateDensity/", &BM_NeighborIterateDensity<Dim>}}) {
         for (int64_t threads : {1, 2}) {

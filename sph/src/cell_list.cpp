@@ -172,46 +172,98 @@ NeighborList CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries
   return out;
 }
 
+namespace {
+
+/// Sizes `ids` to n for a rebuild that overwrites it. Its old contents are not needed, so storage that is too
+/// small is released before the new is taken (no copy, no moment with both), and the new has room for a few per
+/// cent of growth, so that the next rebuilds reuse it.
+void size_for_rebuild(std::vector<Index>& ids, std::size_t n) {
+  if (n > ids.capacity()) {
+    std::vector<Index>().swap(ids);
+    ids.reserve(n + n / 32 + 4096);
+  }
+  ids.resize(n);
+}
+
+}  // namespace
+
 template <int Dim>
 void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, NeighborList& out) const {
   const auto nq = static_cast<Index>(queries.size());
   auto& offsets = out.mutable_offsets();
   auto& ids = out.mutable_ids();
-  offsets.resize(static_cast<std::size_t>(nq) + 1);
-  offsets[0] = 0;
-  // One pass: every thread scans a contiguous block of queries, then the blocks are put in place in block order.
-  // Row i is the same for any number of threads.
+  // The ids are written in place, with no buffer per thread: each thread fills a region of `ids` sized from the
+  // same rows of the previous build (the list being rebuilt, when it had nq rows) plus a margin, and the regions
+  // are then closed up in order. The first build of a list, or one whose rows outgrew a region, counts the rows
+  // first and writes each at its final place. Either way row i is the same for any number of threads.
+  const bool hint = offsets.size() == static_cast<std::size_t>(nq) + 1 && offsets.front() == 0 &&
+                    offsets.back() == static_cast<Index>(ids.size());
   const int nt = nq >= parallel_threshold ? omp_get_max_threads() : 1;
-  std::vector<Index> block_start(static_cast<std::size_t>(nt) + 1, 0);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num(), team = omp_get_num_threads();  // team < nt inside another region
-    const auto i0 = static_cast<Index>(static_cast<std::int64_t>(nq) * t / team);
-    const auto i1 = static_cast<Index>(static_cast<std::int64_t>(nq) * (t + 1) / team);
-    // Thread 0's block comes first: it is written straight into the list (saving a copy of it in memory); the
-    // other threads write into buffers of their own, kept between calls.
-    static thread_local std::vector<Index> scratch;
-    std::vector<Index>& buffer = t == 0 ? ids : scratch;
-    buffer.clear();
-    for (Index i = i0; i < i1; ++i) {
-      scan(queries[static_cast<std::size_t>(i)],
-           [&](Index k) { buffer.push_back(sorted_[static_cast<std::size_t>(k)]); });
-      offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(buffer.size());  // block-local for now
-    }
-    block_start[static_cast<std::size_t>(t) + 1] = static_cast<Index>(buffer.size());
-#pragma omp barrier
-#pragma omp single
+  auto block = [nq](int t, int team) {  // the rows [i0, i1) of thread t
+    return std::pair<Index, Index>{static_cast<Index>(static_cast<std::int64_t>(nq) * t / team),
+                                   static_cast<Index>(static_cast<std::int64_t>(nq) * (t + 1) / team)};
+  };
+  bool filled = false;
+  if (hint) {
+    std::vector<Index> start(static_cast<std::size_t>(nt) + 1, 0), used(static_cast<std::size_t>(nt), 0);
+    bool overflow = false;
+    int team_size = 1;
+#pragma omp parallel num_threads(nt) reduction(|| : overflow)
     {
-      for (int b = 0; b < team; ++b)
-        block_start[static_cast<std::size_t>(b) + 1] += block_start[static_cast<std::size_t>(b)];
-      ids.resize(static_cast<std::size_t>(block_start[static_cast<std::size_t>(team)]));  // keeps block 0
-    }                                                                                     // implicit barrier
-    const Index base = block_start[static_cast<std::size_t>(t)];
-    if (t > 0) {
-      for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;
-      std::copy(scratch.begin(), scratch.end(), ids.begin() + base);
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();  // team < nt inside another region
+#pragma omp single
+      {
+        team_size = team;
+        for (int b = 0; b < team; ++b) {
+          const auto [i0, i1] = block(b, team);
+          const Index previous = offsets[static_cast<std::size_t>(i1)] - offsets[static_cast<std::size_t>(i0)];
+          start[static_cast<std::size_t>(b) + 1] = start[static_cast<std::size_t>(b)] + previous + previous / 32 + 1024;
+        }
+        size_for_rebuild(ids, static_cast<std::size_t>(start[static_cast<std::size_t>(team)]));
+      }  // implicit barrier: every region is sized before any row is written
+      const auto [i0, i1] = block(t, team);
+      Index* region = ids.data() + start[static_cast<std::size_t>(t)];
+      const Index capacity = start[static_cast<std::size_t>(t) + 1] - start[static_cast<std::size_t>(t)];
+      Index count = 0;
+      for (Index i = i0; i < i1; ++i) {
+        scan(queries[static_cast<std::size_t>(i)], [&](Index k) {
+          if (count < capacity) region[count] = sorted_[static_cast<std::size_t>(k)];
+          ++count;
+        });
+        offsets[static_cast<std::size_t>(i) + 1] = count;  // region-local for now
+      }
+      used[static_cast<std::size_t>(t)] = count;
+      overflow = count > capacity;
+    }
+    if (!overflow) {
+      Index base = 0;
+      for (int t = 0; t < team_size; ++t) {  // in order: a region only moves down, onto rows already moved
+        const auto [i0, i1] = block(t, team_size);
+        const Index from = start[static_cast<std::size_t>(t)], n = used[static_cast<std::size_t>(t)];
+        if (from != base) std::copy(ids.begin() + from, ids.begin() + from + n, ids.begin() + base);
+        if (base != 0)
+          for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;
+        base += n;
+      }
+      offsets[0] = 0;
+      ids.resize(static_cast<std::size_t>(base));
+      filled = true;
     }
   }
+  if (filled) return;
+  // Count, then write every row at its final place.
+  offsets.assign(static_cast<std::size_t>(nq) + 1, 0);
+  for_each_particle(nq, [&](Index i) {
+    Index count = 0;
+    scan(queries[static_cast<std::size_t>(i)], [&](Index) { ++count; });
+    offsets[static_cast<std::size_t>(i) + 1] = count;
+  });
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nq); ++i) offsets[i + 1] += offsets[i];
+  size_for_rebuild(ids, static_cast<std::size_t>(offsets.back()));
+  for_each_particle(nq, [&](Index i) {
+    Index* row = ids.data() + offsets[static_cast<std::size_t>(i)];
+    scan(queries[static_cast<std::size_t>(i)], [&](Index k) { *row++ = sorted_[static_cast<std::size_t>(k)]; });
+  });
 }
 
 template class CellList<1>;

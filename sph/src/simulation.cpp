@@ -1019,8 +1019,8 @@ void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
   };
   move(p.x, b.x);
   move(p.rho, b.rho);
-  move(p.pressure, b.pressure);
-  if (kind == Kept::boundary) {  // what the walls showed the fluid and the soil
+  if (kind != Kept::soil) move(p.pressure, b.pressure);  // a soil's is -tr(sigma)/3, restored below
+  if (kind == Kept::boundary) {                          // what the walls showed the fluid and the soil
     move(p.vbc, b.vbc);
     move(p.stress, b.stress);
     return;
@@ -1029,6 +1029,8 @@ void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
   if (kind == Kept::soil) {
     move(p.stress, b.stress);
     move(p.plastic_strain, b.plastic_strain);
+    if (!save)  // the expression of soil_rates (and of the scene's initial stress): the same bits
+      for_each_particle(p.size(), [&](Index i) { p.pressure[i] = -p.stress[i].trace() / 3.0; });
   }
   if (!save) {  // the failed step's rates may be non-finite; the next step recomputes them
     std::fill(p.dvdt.begin(), p.dvdt.end(), Vec<Dim>::Zero());

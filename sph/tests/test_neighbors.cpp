@@ -401,3 +401,43 @@ TEST(Neighbors, ResultsAreBitIdenticalOnOneAndTwoThreads) {
 }
 
 }  // namespace
+
+TEST(Neighbors, RebuildingAListInPlaceGivesTheFreshListOnOneAndTwoThreads) {
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#else
+  // A list rebuilt into its own storage writes each thread's rows into a region sized from the previous rows and
+  // closes the regions up; rows that outgrow a region fall back to counting first. Every path must give exactly
+  // the list a fresh build gives (same rows, same order), whatever the thread counts of the two builds.
+  ThreadCount restore;
+  const auto dom = box<2>(0.0, 1.0);
+  const Real radius = 0.03;
+  auto p = random_points<2>(8000, dom, 77);
+  auto moved = p;  // a small displacement: the rows change a little, the hinted regions suffice
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<Real> jiggle(-0.002, 0.002);
+  for (auto& x : moved) x += sph::Vec<2>(jiggle(gen), jiggle(gen));
+  auto crowded = p;  // a quarter of the points gathered in one corner: the rows of one thread grow many-fold
+  for (std::size_t k = 0; k < crowded.size(); k += 4) crowded[k] *= 0.1;
+  for (int first : {1, 2})
+    for (int second : {1, 2})
+      for (const auto* next : {&moved, &crowded, &p}) {
+        omp_set_num_threads(first);
+        sph::CellList<2> cl(dom, radius, p);
+        NeighborList nl;
+        cl.build_neighbors(p, nl);  // the first build: counted
+        omp_set_num_threads(second);
+        cl.rebin(*next);
+        cl.build_neighbors(*next, nl);  // a rebuild: in place, or counted when a region is outgrown
+        omp_set_num_threads(1);
+        const auto fresh = cl.build_neighbors(*next);
+        const std::string what = "threads " + std::to_string(first) + " then " + std::to_string(second) +
+                                 (next == &moved     ? ", moved"
+                                  : next == &crowded ? ", crowded"
+                                                     : ", unchanged");
+        EXPECT_EQ(nl.offsets(), fresh.offsets()) << what;
+        EXPECT_EQ(nl.ids(), fresh.ids()) << what;
+        expect_same_lists(nl, sph::brute_force_neighbors<2>(dom, radius, *next, *next), what);
+      }
+#endif
+}

@@ -114,8 +114,8 @@ class BearingCapacityClay final : public Case {
     params.E = E_over_c_ * r.c;
     auto& soil = sim.soils()[0];
     soil.material = DruckerPrager(params);
-    // Similarity of the artificial viscosity (case.toml, [check] viscosity_c_ref): its stresses rho alpha c_p h |grad v|
-    // (c_p ~ sqrt(E) ~ sqrt(c)) and rho beta (h |grad v|)^2 stay the same fraction of c for every cohesion.
+    // Similarity of the artificial viscosity (case.toml, [check] viscosity_c_ref): its stresses rho alpha c_p h |grad
+    // v| (c_p ~ sqrt(E) ~ sqrt(c)) and rho beta (h |grad v|)^2 stay the same fraction of c for every cohesion.
     soil.alpha *= std::sqrt(r.c / c_ref_);
     soil.beta *= r.c / c_ref_;
     r.alpha = soil.alpha;
@@ -124,8 +124,8 @@ class BearingCapacityClay final : public Case {
     r.particles = sim.soils()[0].particles.size();
     if (!(sim.boundaries().back().velocity[1] < 0.0))
       config_->fail("boundary", "the footing (last [[boundary]]) must move down: velocity[1] < 0");
-    const std::string header =
-        fmt::format("bearing capacity, c = {} Pa, E = {} Pa, alpha = {:.4g}, beta = {:.4g}", r.c, params.E, r.alpha, r.beta);
+    const std::string header = fmt::format("bearing capacity, c = {} Pa, E = {} Pa, alpha = {:.4g}, beta = {:.4g}", r.c,
+                                           params.E, r.alpha, r.beta);
     const auto snap = snapshot ? ctx.out_dir / fmt::format("particles_{}.csv", k) : std::filesystem::path{};
     const auto series = footing::push(
         sim, 0.0, scene.output.end_time, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_, header,
