@@ -205,8 +205,9 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
   };
   bool filled = false;
   if (hint) {
-    std::vector<Index> start(static_cast<std::size_t>(nt) + 1, 0), used(static_cast<std::size_t>(nt), 0);
-    bool overflow = false;
+    std::vector<std::int64_t> start(static_cast<std::size_t>(nt) + 1, 0);  // 64-bit: the margins may pass 2^31
+    std::vector<Index> used(static_cast<std::size_t>(nt), 0);
+    bool overflow = false, too_long = false;
     int team_size = 1;
 #pragma omp parallel num_threads(nt) reduction(|| : overflow)
     {
@@ -216,30 +217,34 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
         team_size = team;
         for (int b = 0; b < team; ++b) {
           const auto [i0, i1] = block(b, team);
-          const Index previous = offsets[static_cast<std::size_t>(i1)] - offsets[static_cast<std::size_t>(i0)];
+          const std::int64_t previous =
+              std::max<std::int64_t>(0, offsets[static_cast<std::size_t>(i1)] - offsets[static_cast<std::size_t>(i0)]);
           start[static_cast<std::size_t>(b) + 1] = start[static_cast<std::size_t>(b)] + previous + previous / 32 + 1024;
         }
-        size_for_rebuild(ids, static_cast<std::size_t>(start[static_cast<std::size_t>(team)]));
+        too_long = start[static_cast<std::size_t>(team)] > std::numeric_limits<Index>::max();
+        if (!too_long) size_for_rebuild(ids, static_cast<std::size_t>(start[static_cast<std::size_t>(team)]));
       }  // implicit barrier: every region is sized before any row is written
       const auto [i0, i1] = block(t, team);
-      Index* region = ids.data() + start[static_cast<std::size_t>(t)];
-      const Index capacity = start[static_cast<std::size_t>(t) + 1] - start[static_cast<std::size_t>(t)];
-      Index count = 0;
-      for (Index i = i0; i < i1; ++i) {
+      Index* region = too_long ? nullptr : ids.data() + start[static_cast<std::size_t>(t)];
+      const std::int64_t capacity =
+          too_long ? 0 : start[static_cast<std::size_t>(t) + 1] - start[static_cast<std::size_t>(t)];
+      std::int64_t count = 0;
+      for (Index i = too_long ? i1 : i0; i < i1; ++i) {
         scan(queries[static_cast<std::size_t>(i)], [&](Index k) {
           if (count < capacity) region[count] = sorted_[static_cast<std::size_t>(k)];
           ++count;
         });
-        offsets[static_cast<std::size_t>(i) + 1] = count;  // region-local for now
+        offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(count);  // region-local for now
       }
-      used[static_cast<std::size_t>(t)] = count;
-      overflow = count > capacity;
+      used[static_cast<std::size_t>(t)] = static_cast<Index>(count);
+      overflow = too_long || count > capacity;
     }
     if (!overflow) {
       Index base = 0;
       for (int t = 0; t < team_size; ++t) {  // in order: a region only moves down, onto rows already moved
         const auto [i0, i1] = block(t, team_size);
-        const Index from = start[static_cast<std::size_t>(t)], n = used[static_cast<std::size_t>(t)];
+        const auto from = static_cast<Index>(start[static_cast<std::size_t>(t)]);
+        const Index n = used[static_cast<std::size_t>(t)];
         if (from != base) std::copy(ids.begin() + from, ids.begin() + from + n, ids.begin() + base);
         if (base != 0)
           for (Index i = i0; i < i1; ++i) offsets[static_cast<std::size_t>(i) + 1] += base;

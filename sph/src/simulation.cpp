@@ -36,7 +36,6 @@ Index Simulation<Dim>::add_boundary(BoundarySet<Dim> set) {
 
 template <int Dim>
 Index Simulation<Dim>::add_soil(SoilSet<Dim> set) {
-  set.state.resize(static_cast<std::size_t>(set.particles.size()));
   soils_.push_back(std::move(set));
   return static_cast<Index>(soils_.size()) - 1;
 }
@@ -871,8 +870,7 @@ void Simulation<Dim>::soil_rates() {
             const Tensor3 Lf = embed<Dim>(L);
             const Tensor3 strain_rate = 0.5 * (Lf + Lf.transpose());
             const Tensor3 spin = 0.5 * (Lf - Lf.transpose());
-            auto& st = F.state[static_cast<std::size_t>(i)];
-            st.plastic_shear_strain = 0.0;  // the update adds this step's increment only
+            DpState st;  // this step's plastic increments only (the accumulator is the particle field below)
             p.stress[i] = std::visit(
                 [&](const auto& m) {
                   if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DruckerPrager>)
@@ -884,7 +882,7 @@ void Simulation<Dim>::soil_rates() {
                 },
                 F.material);
             // The particle field is the persistent accumulator (checkpointed, so a restart continues it
-            // bit-identically); DpState only carries this step's increment.
+            // bit-identically).
             p.plastic_strain[i] += st.plastic_shear_strain;
             p.pressure[i] = -p.stress[i].trace() / 3.0;
           });

@@ -93,7 +93,6 @@ struct SoilSet {
   Real alpha = 0.0;
   Real beta = 0.0;
   Real xsph = 0.0;
-  std::vector<DpState> state{};  ///< one per particle (plastic strain measures; unused by linear elastic)
   Real rho0 = 0.0;
   /// Velocity damping dv/dt -= damping v [1/s], for quasi-static settling (dynamic relaxation, e.g. the
   /// geostatic stress state before a load is applied). Zero for dynamic runs.
