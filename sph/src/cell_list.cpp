@@ -203,7 +203,6 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
     return std::pair<Index, Index>{static_cast<Index>(static_cast<std::int64_t>(nq) * t / team),
                                    static_cast<Index>(static_cast<std::int64_t>(nq) * (t + 1) / team)};
   };
-  bool filled = false;
   if (hint) {
     std::vector<std::int64_t> start(static_cast<std::size_t>(nt) + 1, 0);  // 64-bit: the margins may pass 2^31
     std::vector<Index> used(static_cast<std::size_t>(nt), 0);
@@ -252,10 +251,9 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
       }
       offsets[0] = 0;
       ids.resize(static_cast<std::size_t>(base));
-      filled = true;
+      return;
     }
   }
-  if (filled) return;
   // Count, then write every row at its final place.
   offsets.assign(static_cast<std::size_t>(nq) + 1, 0);
   for_each_particle(nq, [&](Index i) {

@@ -200,6 +200,9 @@ void Simulation<Dim>::fluid_pressure() {
 
 namespace {
 
+/// A soil particle's pressure, compression positive: the one expression soil_rates and a restore use (same bits).
+inline Real soil_pressure(const Tensor3& stress) { return -stress.trace() / 3.0; }
+
 /// Removes the pairs (i, j) of a neighbour list for which keep(i, j) is false; rows keep their order.
 template <class Keep>
 void keep_pairs(NeighborList& nl, Keep&& keep) {
@@ -884,7 +887,7 @@ void Simulation<Dim>::soil_rates() {
             // The particle field is the persistent accumulator (checkpointed, so a restart continues it
             // bit-identically).
             p.plastic_strain[i] += st.plastic_shear_strain;
-            p.pressure[i] = -p.stress[i].trace() / 3.0;
+            p.pressure[i] = soil_pressure(p.stress[i]);
           });
         }
       },
@@ -1027,8 +1030,7 @@ void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
   if (kind == Kept::soil) {
     move(p.stress, b.stress);
     move(p.plastic_strain, b.plastic_strain);
-    if (!save)  // the expression of soil_rates (and of the scene's initial stress): the same bits
-      for_each_particle(p.size(), [&](Index i) { p.pressure[i] = -p.stress[i].trace() / 3.0; });
+    if (!save) for_each_particle(p.size(), [&](Index i) { p.pressure[i] = soil_pressure(p.stress[i]); });
   }
   if (!save) {  // the failed step's rates may be non-finite; the next step recomputes them
     std::fill(p.dvdt.begin(), p.dvdt.end(), Vec<Dim>::Zero());
