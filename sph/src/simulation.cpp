@@ -295,9 +295,10 @@ namespace {
 /// `v_visc` (v_i - v_j, or v_i minus the extrapolated no-slip/free-slip velocity). mu_sum = mu_i + mu_j.
 /// `ni` is the porosity at i: pore water feels -n grad p per unit mixture volume (physics/seepage.hpp).
 template <int Dim, class K>
-inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, Real pi, Real pj,
-                            const Vec<Dim>& v_av, const Vec<Dim>& v_visc, Real mu_sum, Real c_mean,
-                            const ArtificialViscosity_Monaghan1992& av, Real h2, Real ni = 1.0) {
+[[gnu::always_inline]] inline Vec<Dim> fluid_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj,
+                                                   Real pi, Real pj, const Vec<Dim>& v_av, const Vec<Dim>& v_visc,
+                                                   Real mu_sum, Real c_mean, const ArtificialViscosity_Monaghan1992& av,
+                                                   Real h2, Real ni = 1.0) {
   const Real r2 = xij.squaredNorm();
   const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
   const Real inv_rr = 1.0 / (rhoi * rhoj);
@@ -387,9 +388,9 @@ namespace {
 /// Force per unit mass of i from neighbour j of a soil set: paper Eq. 11 with the artificial viscosity
 /// inside the sum. `v_av` is v_i - v_j (against a wall: soil_wall_velocity).
 template <int Dim, class K>
-inline Vec<Dim> soil_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj, const Tensor3& si,
-                           const Tensor3& sj, const Vec<Dim>& v_av, Real c_mean,
-                           const ArtificialViscosity_Monaghan1992& av) {
+[[gnu::always_inline]] inline Vec<Dim> soil_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj,
+                                                  const Tensor3& si, const Tensor3& sj, const Vec<Dim>& v_av,
+                                                  Real c_mean, const ArtificialViscosity_Monaghan1992& av) {
   const Real r2 = xij.squaredNorm();
   const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
   const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
@@ -851,7 +852,10 @@ void Simulation<Dim>::soil_rates() {
                 const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
                 const Vec<Dim> vij = vi - q.v[j];
                 drho += q.mass[j] * vij.dot(gradW);
-                L -= V[j] * vij * gradW.transpose();
+                // noalias: the outer product goes straight into L. Assuming aliasing, Eigen builds it in a
+                // temporary on the stack, stored as two 16-byte halves and read back as one 32-byte load: a
+                // failed store forward on every pair (measured: a tenth of the soil step).
+                L.noalias() -= V[j] * vij * gradW.transpose();
                 if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
               });
             }
@@ -865,7 +869,7 @@ void Simulation<Dim>::soil_rates() {
                 const Real Vw = w.mass[j] / w.rho[j];
                 drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
                 // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
-                L -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
+                L.noalias() -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
               });
             }
             p.drhodt[i] = drho;

@@ -25,7 +25,7 @@ class CubicSpline {
   Real support() const { return support_factor * h_; }
 
   /// Kernel value W(r, h).
-  Real W(Real r) const {
+  [[gnu::always_inline]] Real W(Real r) const {
     const Real q = r * inv_h_;
     if (q < 1.0) return alpha_ * (2.0 / 3.0 - q * q + 0.5 * q * q * q);
     if (q < 2.0) {
@@ -36,7 +36,7 @@ class CubicSpline {
   }
 
   /// Radial derivative dW/dr.
-  Real dWdr(Real r) const {
+  [[gnu::always_inline]] Real dWdr(Real r) const {
     const Real q = r * inv_h_;
     if (q < 1.0) return alpha_ * inv_h_ * (-2.0 * q + 1.5 * q * q);
     if (q < 2.0) {
@@ -47,7 +47,7 @@ class CubicSpline {
   }
 
   /// (dW/dr)/r, finite at r = 0; the gradient is grad_i W_ij = x_ij * dWdr_over_r(r_ij).
-  Real dWdr_over_r(Real r) const {
+  [[gnu::always_inline]] Real dWdr_over_r(Real r) const {
     const Real q = r * inv_h_;
     if (q < 1.0) return alpha_ * inv_h_ * inv_h_ * (-2.0 + 1.5 * q);
     if (q < 2.0) {
@@ -58,7 +58,7 @@ class CubicSpline {
   }
 
   /// Gradient with respect to x_i of W(|x_i - x_j|), given x_ij = x_i - x_j.
-  Vec<Dim> gradW(const Vec<Dim>& xij, Real r) const { return xij * dWdr_over_r(r); }
+  [[gnu::always_inline]] Vec<Dim> gradW(const Vec<Dim>& xij, Real r) const { return xij * dWdr_over_r(r); }
 
   static Real normalisation(Real h) {
     if constexpr (Dim == 1) return 1.0 / h;

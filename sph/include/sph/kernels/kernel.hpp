@@ -25,8 +25,7 @@ Kernel<Dim> make_kernel(std::string_view name, Real h) {
   if (!(h > 0.0)) throw std::invalid_argument("kernel smoothing length h must be > 0, got " + std::to_string(h));
   if (name == "cubic_spline") return CubicSpline<Dim>(h);
   if (name == "wendland_c2") return WendlandC2<Dim>(h);
-  throw std::invalid_argument("unknown kernel '" + std::string(name) +
-                              "'; valid kernels: cubic_spline, wendland_c2");
+  throw std::invalid_argument("unknown kernel '" + std::string(name) + "'; valid kernels: cubic_spline, wendland_c2");
 }
 
 template <int Dim>

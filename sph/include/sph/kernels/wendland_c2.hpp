@@ -22,27 +22,31 @@ class WendlandC2 {
   Real h() const { return h_; }
   Real support() const { return support_factor * h_; }
 
-  Real W(Real r) const {
+  [[gnu::always_inline]] Real W(Real r) const {
     const Real q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const Real t = 1.0 - 0.5 * q;
-    if constexpr (Dim == 1) return alpha_ * t * t * t * (1.0 + 1.5 * q);
-    else return alpha_ * t * t * t * t * (1.0 + 2.0 * q);
+    if constexpr (Dim == 1)
+      return alpha_ * t * t * t * (1.0 + 1.5 * q);
+    else
+      return alpha_ * t * t * t * t * (1.0 + 2.0 * q);
   }
 
-  Real dWdr(Real r) const { return dWdr_over_r(r) * r; }
+  [[gnu::always_inline]] Real dWdr(Real r) const { return dWdr_over_r(r) * r; }
 
   /// (dW/dr)/r, finite at r = 0.
-  Real dWdr_over_r(Real r) const {
+  [[gnu::always_inline]] Real dWdr_over_r(Real r) const {
     const Real q = r * inv_h_;
     if (q >= 2.0) return 0.0;
     const Real t = 1.0 - 0.5 * q;
     // 1-D: d/dq[t^3 (1 + 3q/2)] = -3 q t^2 ;  2-D/3-D: d/dq[t^4 (1 + 2q)] = -5 q t^3
-    if constexpr (Dim == 1) return -3.0 * alpha_ * inv_h_ * inv_h_ * t * t;
-    else return -5.0 * alpha_ * inv_h_ * inv_h_ * t * t * t;
+    if constexpr (Dim == 1)
+      return -3.0 * alpha_ * inv_h_ * inv_h_ * t * t;
+    else
+      return -5.0 * alpha_ * inv_h_ * inv_h_ * t * t * t;
   }
 
-  Vec<Dim> gradW(const Vec<Dim>& xij, Real r) const { return xij * dWdr_over_r(r); }
+  [[gnu::always_inline]] Vec<Dim> gradW(const Vec<Dim>& xij, Real r) const { return xij * dWdr_over_r(r); }
 
   static Real normalisation(Real h) {
     if constexpr (Dim == 1) return 5.0 / (8.0 * h);

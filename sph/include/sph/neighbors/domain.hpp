@@ -31,16 +31,25 @@ struct Domain {
   }
 
   /// x_i - x_j, wrapped to the nearest periodic image along periodic axes.
-  Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
+  ///
+  /// Every pair loop calls this, so it is forced inline: left to itself, g++ 12 made it an out-of-line call
+  /// in the soil's force loop, and the call's clobbered registers made the loop reload its state from the
+  /// stack on every pair. The periodic wrap stays out of line.
+  [[gnu::always_inline]] inline Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
     Vec<Dim> d = xi - xj;
-    if (!any_periodic()) return d;
+    if (any_periodic()) [[unlikely]]
+      nearest_image(d);
+    return d;
+  }
+
+  /// Wraps a displacement to the nearest periodic image along periodic axes.
+  [[gnu::noinline]] void nearest_image(Vec<Dim>& d) const {
     for (int a = 0; a < Dim; ++a) {
       if (periodic[a]) {
         const Real L = hi[a] - lo[a];
         d[a] -= L * std::nearbyint(d[a] / L);
       }
     }
-    return d;
   }
 
   /// Map a position back into the box along periodic axes.

@@ -30,8 +30,11 @@ void for_each_pair(const NeighborList& nl, PairFn&& pair) {
 }
 
 /// Calls `fn(j)` for each neighbour j of particle i, in row order (the inner loop of a gather term).
+/// Flattened: `fn` and what it calls are inlined into the loop. An out-of-line call per pair (g++ 12 left the
+/// soil's force lambda and the kernel's derivative as calls) clobbers every vector register, and the loop then
+/// reloads its state from the stack on every pair.
 template <class Fn>
-inline void for_each_neighbor(const NeighborList& nl, Index i, Fn&& fn) {
+[[gnu::flatten]] inline void for_each_neighbor(const NeighborList& nl, Index i, Fn&& fn) {
   const Index* row = nl.row(i);
   const Index m = nl.num_neighbors(i);
   for (Index k = 0; k < m; ++k) fn(row[k]);
