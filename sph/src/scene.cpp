@@ -1,4 +1,5 @@
 #include <sph/io/scene.hpp>
+#include <sph/materials/invariants.hpp>
 #include <sph/materials/material_point.hpp>
 
 #include <fmt/format.h>
@@ -146,7 +147,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
       for (const auto& x : fill_box<Dim>(lo, hi, dx)) {
         const Index i = set.particles.add(x, set.rho0 * std::pow(dx, Dim), set.rho0);
         set.particles.stress[static_cast<std::size_t>(i)] = sigma0;
-        set.particles.pressure[static_cast<std::size_t>(i)] = -sigma0.trace() / 3.0;
+        set.particles.pressure[static_cast<std::size_t>(i)] = mean_pressure(sigma0);
       }
     }
     scene.sim->add_soil(std::move(set));

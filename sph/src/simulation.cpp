@@ -1,3 +1,4 @@
+#include <sph/materials/invariants.hpp>
 #include <sph/neighbors/cell_list.hpp>
 #include <sph/scheme/for_each_pair.hpp>
 #include <sph/scheme/simulation.hpp>
@@ -199,9 +200,6 @@ void Simulation<Dim>::fluid_pressure() {
 }
 
 namespace {
-
-/// A soil particle's pressure, compression positive: the one expression soil_rates and a restore use (same bits).
-inline Real soil_pressure(const Tensor3& stress) { return -stress.trace() / 3.0; }
 
 /// Removes the pairs (i, j) of a neighbour list for which keep(i, j) is false; rows keep their order.
 template <class Keep>
@@ -891,7 +889,7 @@ void Simulation<Dim>::soil_rates() {
             // The particle field is the persistent accumulator (checkpointed, so a restart continues it
             // bit-identically).
             p.plastic_strain[i] += st.plastic_shear_strain;
-            p.pressure[i] = soil_pressure(p.stress[i]);
+            p.pressure[i] = mean_pressure(p.stress[i]);
           });
         }
       },
@@ -1034,7 +1032,7 @@ void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
   if (kind == Kept::soil) {
     move(p.stress, b.stress);
     move(p.plastic_strain, b.plastic_strain);
-    if (!save) for_each_particle(p.size(), [&](Index i) { p.pressure[i] = soil_pressure(p.stress[i]); });
+    if (!save) for_each_particle(p.size(), [&](Index i) { p.pressure[i] = mean_pressure(p.stress[i]); });
   }
   if (!save) {  // the failed step's rates may be non-finite; the next step recomputes them
     std::fill(p.dvdt.begin(), p.dvdt.end(), Vec<Dim>::Zero());

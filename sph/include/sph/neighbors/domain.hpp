@@ -36,7 +36,7 @@ struct Domain {
   /// in the soil's force loop, and the call's clobbered registers made the loop reload its state from the
   /// stack on every pair. The periodic wrap stays out of line: a case with a periodic axis (simple shear) pays that
   /// call on every pair, which no benchmark measures.
-  [[gnu::always_inline]] inline Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
+  [[gnu::always_inline]] Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
     Vec<Dim> d = xi - xj;
     if (any_periodic()) [[unlikely]]
       nearest_image(d);
