@@ -15,7 +15,7 @@ NeighborList brute_force_neighbors(const Domain<Dim>& domain, Real radius, const
   const Real r2 = radius * radius;
   for (const auto& xi : queries) {
     for (std::size_t j = 0; j < sources.size(); ++j)
-      if (domain.displacement(xi, sources[j]).squaredNorm() < r2) ids.push_back(static_cast<Index>(j));
+      if (squared_distance<Dim>(domain.displacement(xi, sources[j])) < r2) ids.push_back(static_cast<Index>(j));
     offsets.push_back(static_cast<Index>(ids.size()));
   }
   return NeighborList(std::move(offsets), std::move(ids));

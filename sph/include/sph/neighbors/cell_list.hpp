@@ -42,19 +42,19 @@ class CellList {
 
  private:
   std::array<Index, Dim> cell_coords(const Vec<Dim>& x) const;
-  template <class Emit>
-  void scan(const Vec<Dim>& xi, Emit&& emit) const;
+  template <class Sink>
+  void scan(const Vec<Dim>& xi, Sink& sink) const;
 
   Domain<Dim> domain_;
   Real radius_;
   Vec<Dim> cell_width_;
   std::array<Index, Dim> ncell_{};
   bool any_periodic_ = false;
-  std::vector<Index> cell_start_;   ///< size num_cells + 1
-  std::vector<Index> cell_;         ///< cell of each source point (scratch of the binning)
-  std::vector<Index> cursor_;       ///< next free slot of each cell (scratch of the binning)
-  std::vector<Index> sorted_;       ///< source ids sorted by cell
-  std::vector<Vec<Dim>> sorted_x_;  ///< source positions in cell order (contiguous scan)
+  std::vector<Index> cell_start_;                ///< size num_cells + 1
+  std::vector<Index> cell_;                      ///< cell of each source point (scratch of the binning)
+  std::vector<Index> cursor_;                    ///< next free slot of each cell (scratch of the binning)
+  std::vector<Index> sorted_;                    ///< source ids sorted by cell
+  std::array<std::vector<Real>, Dim> sorted_x_;  ///< source coordinates in cell order, one array per axis
 };
 
 /// Convenience: neighbours of `queries` among `sources` within `radius`.

@@ -10,6 +10,16 @@
 
 namespace sph {
 
+/// |d|^2 as every neighbour decision takes it (the cell list's scan, scalar and vector, and the brute-force
+/// reference): d_0^2, then each further square fused onto the sum. One fixed rounding, so that points at exactly
+/// the search radius are found or not alike everywhere (a pair there has W = 0 and grad W = 0 anyway).
+template <int Dim>
+[[gnu::always_inline]] inline Real squared_distance(const Vec<Dim>& d) {
+  Real s = d[0] * d[0];
+  for (int a = 1; a < Dim; ++a) s = std::fma(d[a], d[a], s);
+  return s;
+}
+
 template <int Dim>
 struct Domain {
   Vec<Dim> lo = Vec<Dim>::Zero();
