@@ -139,6 +139,7 @@ struct CountSink {
 };
 
 /// Writes the source ids of the points to consecutive places from `out`, while `count < capacity`; counts all.
+/// A block may write scratch up to 8 places past its last id, but never at or past `capacity`.
 struct WriteSink {
   const Index* sorted;
   Index* out;
@@ -151,8 +152,12 @@ struct WriteSink {
   void block(Index k0, unsigned mask) {
 #if SPH_SCAN_AVX512
     if (count + 8 <= capacity) {
+      // Compressed in a register and stored whole: a compress-store straight to memory is microcoded on some
+      // processors (AMD Zen 4) and was slower than the scalar scan. The lanes past the popcount are scratch, which
+      // the next block or row overwrites; `capacity` keeps the store inside the space this sink may write.
       const auto m = static_cast<__mmask8>(mask);
-      _mm256_mask_compressstoreu_epi32(out + count, m, _mm256_maskz_loadu_epi32(m, sorted + k0));
+      const __m256i ids = _mm256_maskz_compress_epi32(m, _mm256_maskz_loadu_epi32(m, sorted + k0));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + count), ids);
       count += std::popcount(mask);
       return;
     }
@@ -163,8 +168,8 @@ struct WriteSink {
 
 }  // namespace
 
-/// Calls the sink for every binned point k (index into the cell order) within the radius of xi, in ascending
-/// cell order and, within a cell, in binning order. An interior cell (one cell away from every end of every
+/// Passes the sink (and returns it) every binned point k (index into the cell order) within the radius of xi, in
+/// ascending cell order and, within a cell, in binning order. An interior cell (one cell away from every end of every
 /// axis) has all 3^Dim neighbour cells without wrapping, and the three cells along axis 0 are consecutive in
 /// the cell order: they are scanned as one run (the same points in the same order as cell by cell).
 /// Without a periodic axis, and where the compiler targets AVX-512, a run tests eight points at a time and
@@ -174,8 +179,13 @@ struct WriteSink {
 /// compare the lists with a brute-force search on random points and on lattices on the cells' edges.
 template <int Dim>
 template <class Sink>
-void CellList<Dim>::scan(const Vec<Dim>& xi, Sink& sink) const {
+Sink CellList<Dim>::scan(const Vec<Dim>& xi, Sink sink) const {
+  // The sink is a local copy and the coordinate arrays are local pointers, so that the loop keeps them in
+  // registers: through a reference, the count lived in memory, reloaded and stored after every compress-store
+  // (which may alias anything), and that chain took 15 % of the scan's time.
   const Real r2 = radius_ * radius_;
+  const Real* xs[Dim];
+  for (int d = 0; d < Dim; ++d) xs[d] = sorted_x_[static_cast<std::size_t>(d)].data();
   auto run = [&](Index k0, Index k1) {
 #if SPH_SCAN_AVX512
     if (!any_periodic_) {
@@ -186,9 +196,7 @@ void CellList<Dim>::scan(const Vec<Dim>& xi, Sink& sink) const {
         const auto left = static_cast<unsigned>(std::min<Index>(8, k1 - k));
         const auto load = static_cast<__mmask8>((1u << left) - 1u);
         __m512d delta[Dim];
-        for (int d = 0; d < Dim; ++d)
-          delta[d] =
-              _mm512_sub_pd(c[d], _mm512_maskz_loadu_pd(load, sorted_x_[static_cast<std::size_t>(d)].data() + k));
+        for (int d = 0; d < Dim; ++d) delta[d] = _mm512_sub_pd(c[d], _mm512_maskz_loadu_pd(load, xs[d] + k));
         __m512d d2 = _mm512_mul_pd(delta[0], delta[0]);  // rounded as squared_distance() is
         for (int d = 1; d < Dim; ++d) d2 = _mm512_fmadd_pd(delta[d], delta[d], d2);
         const unsigned mask = _mm512_mask_cmp_pd_mask(load, d2, rr, _CMP_LT_OQ);
@@ -199,7 +207,7 @@ void CellList<Dim>::scan(const Vec<Dim>& xi, Sink& sink) const {
 #endif
     for (Index k = k0; k < k1; ++k) {
       Vec<Dim> xj;
-      for (int d = 0; d < Dim; ++d) xj[d] = sorted_x_[static_cast<std::size_t>(d)][static_cast<std::size_t>(k)];
+      for (int d = 0; d < Dim; ++d) xj[d] = xs[d][k];
       const Real d2 = squared_distance<Dim>(any_periodic_ ? domain_.displacement(xi, xj) : Vec<Dim>(xi - xj));
       if (d2 < r2) sink.one(k);
     }
@@ -225,7 +233,7 @@ void CellList<Dim>::scan(const Vec<Dim>& xi, Sink& sink) const {
           run(start[row - 1], start[row + 2]);
         }
     }
-    return;
+    return sink;
   }
   std::array<Index, 27> cells{};
   const int nc = stencil<Dim>(c, ncell_, domain_.periodic, cells);
@@ -233,6 +241,7 @@ void CellList<Dim>::scan(const Vec<Dim>& xi, Sink& sink) const {
     const auto cell = static_cast<std::size_t>(cells[static_cast<std::size_t>(s)]);
     run(start[cell], start[cell + 1]);
   }
+  return sink;
 }
 
 template <int Dim>
@@ -299,7 +308,7 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
           too_long ? 0 : start[static_cast<std::size_t>(t) + 1] - start[static_cast<std::size_t>(t)];
       WriteSink sink{sorted_.data(), region, capacity};
       for (Index i = too_long ? i1 : i0; i < i1; ++i) {
-        scan(queries[static_cast<std::size_t>(i)], sink);
+        sink = scan(queries[static_cast<std::size_t>(i)], sink);
         offsets[static_cast<std::size_t>(i) + 1] = static_cast<Index>(sink.count);  // region-local for now
       }
       used[static_cast<std::size_t>(t)] = static_cast<Index>(sink.count);
@@ -324,16 +333,14 @@ void CellList<Dim>::build_neighbors(const std::vector<Vec<Dim>>& queries, Neighb
   // Count, then write every row at its final place.
   offsets.assign(static_cast<std::size_t>(nq) + 1, 0);
   for_each_particle(nq, [&](Index i) {
-    CountSink sink;
-    scan(queries[static_cast<std::size_t>(i)], sink);
-    offsets[static_cast<std::size_t>(i) + 1] = sink.count;
+    offsets[static_cast<std::size_t>(i) + 1] = scan(queries[static_cast<std::size_t>(i)], CountSink{}).count;
   });
   for (std::size_t i = 0; i < static_cast<std::size_t>(nq); ++i) offsets[i + 1] += offsets[i];
   size_for_rebuild(ids, static_cast<std::size_t>(offsets.back()));
   for_each_particle(nq, [&](Index i) {
-    WriteSink sink{sorted_.data(), ids.data() + offsets[static_cast<std::size_t>(i)],
-                   std::numeric_limits<std::int64_t>::max()};
-    scan(queries[static_cast<std::size_t>(i)], sink);
+    const auto row = static_cast<std::size_t>(i);
+    static_cast<void>(
+        scan(queries[row], WriteSink{sorted_.data(), ids.data() + offsets[row], offsets[row + 1] - offsets[row]}));
   });
 }
 

@@ -43,7 +43,7 @@ class CellList {
  private:
   std::array<Index, Dim> cell_coords(const Vec<Dim>& x) const;
   template <class Sink>
-  void scan(const Vec<Dim>& xi, Sink& sink) const;
+  [[nodiscard]] Sink scan(const Vec<Dim>& xi, Sink sink) const;
 
   Domain<Dim> domain_;
   Real radius_;
