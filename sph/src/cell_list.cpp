@@ -173,8 +173,9 @@ struct WriteSink {
 /// axis) has all 3^Dim neighbour cells without wrapping, and the three cells along axis 0 are consecutive in
 /// the cell order: they are scanned as one run (the same points in the same order as cell by cell).
 /// Without a periodic axis, and where the compiler targets AVX-512, a run tests eight points at a time and
-/// hands the sink a mask: the same points in the same order as the scalar loop, which is 8 times the
-/// instructions and a data-dependent branch per point (a 10^5-particle 2-D rebuild 35 % faster, 3-D 50 %).
+/// hands the sink a mask: the same points in the same order as the scalar loop, which takes 8 times the
+/// instructions and a data-dependent branch per point (measured, 10^5 particles, 1 thread: a 2-D rebuild
+/// 7.2-7.5 -> 4.9-6.0 ms, a 3-D one 47-54 -> 23-25 ms).
 /// Both round |d|^2 as squared_distance() does, so points at exactly the radius fall alike; the unit tests
 /// compare the lists with a brute-force search on random points and on lattices on the cells' edges.
 template <int Dim>
