@@ -28,7 +28,8 @@ target_compile_options(sph_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # No errno from the math library: std::sqrt becomes the bare instruction (IEEE-exact either way, so results are
 # unchanged) and the pair loops lose a branch per pair. Nothing reads errno after a math call.
 target_compile_options(sph_warnings INTERFACE -fno-math-errno)
-if(SPH_NATIVE AND NOT SPH_SANITIZE)
+# Also for the sanitizer build, so that it checks the code the release build runs (the AVX-512 neighbour scan).
+if(SPH_NATIVE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
 if(SPH_SANITIZE)

@@ -3,7 +3,9 @@
 
 #include <omp.h>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+// The vector scan needs AVX-512 F and VL, and FMA so that squared_distance() (domain.hpp) fuses as the vector
+// form does; the choice is made when compiling (-march=native on such a processor), not at run time.
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__FMA__)
 #include <immintrin.h>
 #define SPH_SCAN_AVX512 1
 #else
@@ -17,6 +19,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace sph {
 
@@ -139,7 +142,9 @@ struct CountSink {
 };
 
 /// Writes the source ids of the points to consecutive places from `out`, while `count < capacity`; counts all.
-/// A block may write scratch up to 8 places past its last id, but never at or past `capacity`.
+/// A block may also write scratch in up to 7 places after its last id, never at or past `capacity`: the next ids
+/// of the same sink overwrite it, and what is left after the sink's last id lies outside every row (a hint
+/// region's tail, which the close-up does not copy, or nothing, where the capacity is the row's length).
 struct WriteSink {
   const Index* sorted;
   Index* out;
@@ -153,8 +158,9 @@ struct WriteSink {
 #if SPH_SCAN_AVX512
     if (count + 8 <= capacity) {
       // Compressed in a register and stored whole: a compress-store straight to memory is microcoded on some
-      // processors (AMD Zen 4) and was slower than the scalar scan. The lanes past the popcount are scratch, which
-      // the next block or row overwrites; `capacity` keeps the store inside the space this sink may write.
+      // processors (AMD Zen 4), and on this one (AMD EPYC, family 1Ah) that version was at times slower than the
+      // scalar scan.
+      static_assert(std::is_same_v<Index, std::int32_t>, "the ids are moved as 32-bit lanes");
       const auto m = static_cast<__mmask8>(mask);
       const __m256i ids = _mm256_maskz_compress_epi32(m, _mm256_maskz_loadu_epi32(m, sorted + k0));
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + count), ids);
@@ -168,21 +174,20 @@ struct WriteSink {
 
 }  // namespace
 
-/// Passes the sink (and returns it) every binned point k (index into the cell order) within the radius of xi, in
+/// Hands every binned point k (index into the cell order) within the radius of xi to `sink` and returns it, in
 /// ascending cell order and, within a cell, in binning order. An interior cell (one cell away from every end of every
 /// axis) has all 3^Dim neighbour cells without wrapping, and the three cells along axis 0 are consecutive in
 /// the cell order: they are scanned as one run (the same points in the same order as cell by cell).
-/// Without a periodic axis, and where the compiler targets AVX-512, a run tests eight points at a time and
-/// hands the sink a mask: the same points in the same order as the scalar loop, which takes 8 times the
-/// instructions and a data-dependent branch per point (measured, 10^5 particles, 1 thread: a 2-D rebuild
-/// 7.2-7.5 -> 4.9-6.0 ms, a 3-D one 47-54 -> 23-25 ms).
+/// In a domain without a periodic axis, and where the compiler targets AVX-512, a run tests eight points at a time
+/// and hands the sink a mask: the same points in the same order as the scalar loop, which takes 8 times the
+/// instructions and a data-dependent branch per point (timings: README, Performance).
 /// Both round |d|^2 as squared_distance() does, so points at exactly the radius fall alike; the unit tests
 /// compare the lists with a brute-force search on random points and on lattices on the cells' edges.
 template <int Dim>
 template <class Sink>
 Sink CellList<Dim>::scan(const Vec<Dim>& xi, Sink sink) const {
   // The sink is a local copy and the coordinate arrays are local pointers, so that the loop keeps them in
-  // registers: through a reference, the count lived in memory, reloaded and stored after every compress-store
+  // registers: through a reference, the count lived in memory, reloaded and stored after every block's store
   // (which may alias anything), and that chain took 15 % of the scan's time.
   const Real r2 = radius_ * radius_;
   const Real* xs[Dim];
@@ -190,14 +195,14 @@ Sink CellList<Dim>::scan(const Vec<Dim>& xi, Sink sink) const {
   auto run = [&](Index k0, Index k1) {
 #if SPH_SCAN_AVX512
     if (!any_periodic_) {
-      __m512d c[Dim];
-      for (int d = 0; d < Dim; ++d) c[d] = _mm512_set1_pd(xi[d]);
+      __m512d xi_v[Dim];
+      for (int d = 0; d < Dim; ++d) xi_v[d] = _mm512_set1_pd(xi[d]);
       const __m512d rr = _mm512_set1_pd(r2);
       for (Index k = k0; k < k1; k += 8) {
         const auto left = static_cast<unsigned>(std::min<Index>(8, k1 - k));
         const auto load = static_cast<__mmask8>((1u << left) - 1u);
         __m512d delta[Dim];
-        for (int d = 0; d < Dim; ++d) delta[d] = _mm512_sub_pd(c[d], _mm512_maskz_loadu_pd(load, xs[d] + k));
+        for (int d = 0; d < Dim; ++d) delta[d] = _mm512_sub_pd(xi_v[d], _mm512_maskz_loadu_pd(load, xs[d] + k));
         __m512d d2 = _mm512_mul_pd(delta[0], delta[0]);  // rounded as squared_distance() is
         for (int d = 1; d < Dim; ++d) d2 = _mm512_fmadd_pd(delta[d], delta[d], d2);
         const unsigned mask = _mm512_mask_cmp_pd_mask(load, d2, rr, _CMP_LT_OQ);

@@ -11,12 +11,20 @@
 namespace sph {
 
 /// |d|^2 as every neighbour decision takes it (the cell list's scan, scalar and vector, and the brute-force
-/// reference): d_0^2, then each further square fused onto the sum. One fixed rounding, so that points at exactly
-/// the search radius are found or not alike everywhere (a pair there has W = 0 and grad W = 0 anyway).
+/// reference): d_0^2, then each further square fused onto the sum where the target has FMA (the vector scan
+/// requires it), else multiplied and added (a processor without FMA cannot contract, and std::fma would be a
+/// library call per candidate). One fixed rounding per build, so that points at exactly the search radius are
+/// found or not alike everywhere (a pair there has W = 0 and grad W = 0 anyway).
 template <int Dim>
 [[gnu::always_inline]] inline Real squared_distance(const Vec<Dim>& d) {
   Real s = d[0] * d[0];
-  for (int a = 1; a < Dim; ++a) s = std::fma(d[a], d[a], s);
+  for (int a = 1; a < Dim; ++a) {
+#ifdef __FMA__
+    s = std::fma(d[a], d[a], s);
+#else
+    s = s + d[a] * d[a];
+#endif
+  }
   return s;
 }
 
