@@ -49,6 +49,29 @@ DpFit parse_dp_fit(std::string_view name) {
       fmt::format("fit = \"{}\" is not a Drucker-Prager fit; valid: {}", name, fmt::join(dp_fit_names(), ", ")));
 }
 
+std::string_view to_string(DpStressUpdate u) {
+  switch (u) {
+    case DpStressUpdate::bui2008:
+      return "bui2008";
+    case DpStressUpdate::return_mapping:
+      return "return_mapping";
+  }
+  throw std::invalid_argument(fmt::format("stress_update = {} is not a DpStressUpdate", static_cast<int>(u)));
+}
+
+const std::vector<std::string>& dp_stress_update_names() {
+  static const std::vector<std::string> names = {std::string(to_string(DpStressUpdate::bui2008)),
+                                                 std::string(to_string(DpStressUpdate::return_mapping))};
+  return names;
+}
+
+DpStressUpdate parse_dp_stress_update(std::string_view name) {
+  for (const DpStressUpdate u : {DpStressUpdate::bui2008, DpStressUpdate::return_mapping})
+    if (to_string(u) == name) return u;
+  throw std::invalid_argument(fmt::format("stress_update = \"{}\" is not a Drucker-Prager stress update; valid: {}",
+                                          name, fmt::join(dp_stress_update_names(), ", ")));
+}
+
 DpConstants dp_constants(DpFit fit, Real angle_deg, Real cohesion) {
   const Real a = radians(angle_deg);
   const Real sin_a = std::sin(a);
@@ -123,8 +146,48 @@ Tensor3 DruckerPrager::return_to_surface(const Tensor3& stress) const {
   return s + (i1 / 3.0) * Tensor3::Identity();
 }
 
+Tensor3 DruckerPrager::closest_point_return(const Tensor3& trial, Real& dgamma) const {
+  dgamma = 0.0;
+  const Real i1 = trial.trace();
+  const Tensor3 s = deviator(trial);
+  const Real sqrt_j2 = std::sqrt(0.5 * double_dot(s, s));
+  const Real f = sqrt_j2 + alpha_phi_ * i1 - k_c_;
+  if (f <= 0.0) return trial;
+  const Real K = moduli_.K;
+  const Real G = moduli_.G;
+  dgamma = f / (G + 9.0 * K * alpha_phi_ * alpha_psi_);
+  if (G * dgamma < sqrt_j2) {  // return to the smooth cone
+    const Real i1_new = i1 - 9.0 * K * alpha_psi_ * dgamma;
+    return (1.0 - G * dgamma / sqrt_j2) * s + (i1_new / 3.0) * Tensor3::Identity();
+  }
+  // Return to the apex (alpha_phi > 0 here: with phi = 0 the cone is a cylinder and G dgamma = f < sqrt(J2)
+  // whenever f > 0, since k_c > 0).
+  return (k_c_ / (3.0 * alpha_phi_)) * Tensor3::Identity();
+}
+
+Tensor3 DruckerPrager::update_return_mapping(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin,
+                                             Real dt, DpState& state) const {
+  const Tensor3 trial = stress + dt * (hooke_rate(strain_rate, moduli_) + jaumann_spin_terms(stress, spin));
+  Real dgamma = 0.0;
+  const Tensor3 out = closest_point_return(trial, dgamma);
+  state.lambda_dot = dgamma / dt;
+  state.plastic = dgamma > 0.0;
+  if (state.plastic) {
+    const Tensor3 correction = out - trial;
+    const Tensor3 d_eps_p =
+        -(deviator(correction) / (2.0 * moduli_.G) + (correction.trace() / (9.0 * moduli_.K)) * Tensor3::Identity());
+    state.yielded = true;
+    const Tensor3 de = deviator(d_eps_p);
+    state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
+    state.plastic_volumetric_strain += d_eps_p.trace();
+  }
+  return out;
+}
+
 Tensor3 DruckerPrager::update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
                               DpState& state) const {
+  if (params_.stress_update == DpStressUpdate::return_mapping)
+    return update_return_mapping(stress, strain_rate, spin, dt, state);
   const Real K = moduli_.K;
   const Real G = moduli_.G;
   const Real i1 = stress.trace();

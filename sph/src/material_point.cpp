@@ -171,9 +171,9 @@ std::string describe(const PointMaterial& material) {
   if (const auto* dp = std::get_if<DruckerPrager>(&material)) {
     const auto& p = dp->params();
     return fmt::format(
-        "drucker_prager E = {} Pa, nu = {}, phi = {} deg, c = {} Pa, psi = {} deg, fit = {}, tension_cracking = {}; "
-        "K = {} Pa, G = {} Pa, alpha_phi = {}, alpha_psi = {}, k_c = {} Pa",
-        p.E, p.nu, p.phi_deg, p.c, p.psi_deg, to_string(p.fit), p.tension_cracking, dp->bulk_modulus(),
+        "drucker_prager E = {} Pa, nu = {}, phi = {} deg, c = {} Pa, psi = {} deg, fit = {}, tension_cracking = {}, "
+        "stress_update = {}; K = {} Pa, G = {} Pa, alpha_phi = {}, alpha_psi = {}, k_c = {} Pa",
+        p.E, p.nu, p.phi_deg, p.c, p.psi_deg, to_string(p.fit), p.tension_cracking, to_string(p.stress_update), dp->bulk_modulus(),
         dp->shear_modulus(), dp->alpha_phi(), dp->alpha_psi(), dp->k_c());
   }
   const auto& le = std::get<LinearElastic>(material);
@@ -199,6 +199,7 @@ DruckerPragerParams read_drucker_prager_params(const io::Config& material) {
   if (p.phi_deg == 0.0 && p.c == 0.0) material.fail("c", "= 0 with phi = 0 leaves no shear strength");
   p.fit = parse_dp_fit(material.choice("fit", dp_fit_names()));
   p.tension_cracking = material.boolean_or("tension_cracking", true);
+  p.stress_update = parse_dp_stress_update(material.choice_or("stress_update", dp_stress_update_names(), "bui2008"));
   return p;
 }
 

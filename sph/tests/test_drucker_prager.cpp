@@ -260,6 +260,103 @@ TEST(DruckerPrager, PlasticFlowDirectionFollowsPsi) {
   EXPECT_FALSE(state.plastic);
 }
 
+// (c') The closest-point return (stress_update = "return_mapping", de Souza Neto et al. 2008, Box 8.9): for every
+// fit and psi a trial point outside the cone lands on it (f = 0 to rounding), the correction is the elastic image
+// of a plastic strain along the flow direction dg/dsigma = s/(2 sqrt J2) + alpha_psi I of the *trial* point
+// (for psi = phi: the closest point in the energy norm), and a point beyond the normal cone at the apex lands
+// on the apex. Inside the cone the trial is returned bit for bit.
+TEST(DruckerPrager, ClosestPointReturnIsOnTheConeAlongTheFlowDirection) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<Real> u(0.0, 1.0);
+  int inside = 0, cone = 0, apex = 0;
+  for (const DpFit fit : kFits)
+    for (const Real phi : {0.0, 20.0, 35.0})
+      for (const Real c : {0.0, 20e3})
+        for (const Real psi_frac : {0.0, 0.5, 1.0}) {
+          if (phi == 0.0 && c == 0.0) continue;
+          auto p = soil(phi, c, psi_frac * phi, fit);
+          p.stress_update = sph::DpStressUpdate::return_mapping;
+          const DruckerPrager m(p);
+          const Real K = m.bulk_modulus(), G = m.shear_modulus();
+          const Real i1_hi = std::isfinite(m.apex_i1()) ? m.apex_i1() + 3e5 : 3e5;
+          for (int k = 0; k < 300; ++k) {
+            const Tensor3 trial = stress_with(rng, -9e5 + (i1_hi + 9e5) * u(rng), 3e5 * u(rng));
+            Real dgamma = -1.0;
+            const Tensor3 r = m.closest_point_return(trial, dgamma);
+            const Real scale = m.k_c() + std::abs(trial.trace()) + trial.norm();
+            EXPECT_LE(std::abs(m.yield_function(r)) * (m.yield_function(trial) > 0.0), 1e-12 * scale);
+            if (m.yield_function(trial) <= 0.0) {
+              ++inside;
+              EXPECT_EQ(r, trial);
+              EXPECT_EQ(dgamma, 0.0);
+              continue;
+            }
+            EXPECT_GT(dgamma, 0.0);
+            const Tensor3 s_tr = sph::deviator(trial);
+            const Real sqrt_j2 = std::sqrt(sph::second_deviatoric_invariant(s_tr));
+            if (G * dgamma < sqrt_j2) {
+              ++cone;
+              // sigma = sigma* - D : dgamma dg/dsigma = sigma* - dgamma (G s*/sqrt J2* + 3 K alpha_psi I).
+              const Tensor3 expected =
+                  trial - dgamma * ((G / sqrt_j2) * s_tr + (3.0 * K * m.alpha_psi()) * kI);
+              EXPECT_LT((r - expected).norm(), 1e-12 * scale);
+              EXPECT_NEAR(dgamma, m.yield_function(trial) / (G + 9.0 * K * m.alpha_phi() * m.alpha_psi()),
+                          1e-14 * scale / G);
+            } else {
+              ++apex;
+              EXPECT_NEAR(r.trace(), m.apex_i1(), 1e-12 * scale);
+              EXPECT_LE(sph::deviator(r).norm(), 1e-12 * scale);
+            }
+          }
+        }
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(cone, 1000);
+  EXPECT_GT(apex, 200);
+}
+
+// With the return mapping, an update is the elastic trial (Hooke and Jaumann at sigma_n) followed by the
+// closest-point return, and its plastic strain is the elastic image of the correction; it agrees with the rate
+// form (bui2008) on an elastic step bit for bit and, on the cone in slow shear, to first order in dt.
+TEST(DruckerPrager, ReturnMappingUpdateMatchesTheRateFormToFirstOrder) {
+  for (const Real psi : {0.0, 30.0}) {
+    auto p = soil(30.0, 20e3, psi);
+    const DruckerPrager rate(p);
+    p.stress_update = sph::DpStressUpdate::return_mapping;
+    const DruckerPrager rm(p);
+    const Real p0 = 150e3, tau = rm.k_c() + 3.0 * rm.alpha_phi() * p0;
+    Tensor3 on = -p0 * kI;
+    on(0, 1) = on(1, 0) = tau;
+    Tensor3 d = Tensor3::Zero();
+    d(0, 1) = d(1, 0) = 0.5;
+    d(0, 0) = 0.3, d(1, 1) = -0.2;  // not coaxial with s: the stress moves on the cone
+    // Elastic: inside the cone both are the same forward-Euler Hooke step.
+    const Tensor3 inside = -p0 * kI;
+    DpState s1, s2;
+    EXPECT_EQ(rate.update(inside, d, Tensor3::Zero(), 1e-6, s1), rm.update(inside, d, Tensor3::Zero(), 1e-6, s2));
+    EXPECT_FALSE(s2.plastic);
+    // Plastic: the two stress increments agree to O(dt^2) relative to the increment.
+    Real previous = 0.0;
+    for (const Real dt : {1e-5, 5e-6}) {
+      DpState a, b;
+      const Tensor3 da = rate.update(on, d, Tensor3::Zero(), dt, a) - on;
+      const Tensor3 db = rm.update(on, d, Tensor3::Zero(), dt, b) - on;
+      const Real rel = (da - db).norm() / (dt * rm.shear_modulus() * d.norm());  // relative to an elastic step
+      EXPECT_LT(rel, 0.05) << "psi " << psi << " dt " << dt;
+      if (previous > 0.0) {
+        EXPECT_LT(rel, 0.6 * previous);  // first order: halves with dt
+      }
+      previous = rel;
+      EXPECT_TRUE(b.plastic && b.yielded);
+      EXPECT_NEAR(b.lambda_dot, a.lambda_dot, 0.05 * a.lambda_dot);
+      EXPECT_NEAR(b.plastic_volumetric_strain, 3.0 * rm.alpha_psi() * b.lambda_dot * dt, 1e-9 * b.lambda_dot * dt);
+      EXPECT_LE(std::abs(rm.yield_function(on + db)), 1e-10 * rm.k_c());
+    }
+  }
+  EXPECT_EQ(sph::parse_dp_stress_update("return_mapping"), sph::DpStressUpdate::return_mapping);
+  EXPECT_THAT(message_of([] { sph::parse_dp_stress_update("implicit"); }),
+              AllOf(HasSubstr("\"implicit\""), HasSubstr("bui2008, return_mapping")));
+}
+
 // (d) Objectivity: a rigid rotation (spin only) by theta = 90 degrees about a skew axis in N steps rotates
 // the stress, sigma -> R sigma0 R^T, and keeps I1 (the spin terms are trace-free) and J2. Forward Euler
 // grows |s| by at most (1 + 4 (theta/N)^2)^N ~ 1 + 4 theta^2 / N, the stated tolerance; the error is first

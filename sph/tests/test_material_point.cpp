@@ -123,6 +123,28 @@ TEST(MaterialPoint, DilatantSimpleShearRaisesTheMeanPressure) {
   }
 }
 
+// The implicit return mapping (stress_update = "return_mapping") integrates the same constitutive law: in
+// dilatant simple shear (psi = phi, strain steps of 1e-5) its stress path stays on the cone at every plastic
+// step and its final mean pressure and shear stress agree with the rate form's to 0.1 %.
+TEST(MaterialPoint, ReturnMappingFollowsTheRateFormInDilatantSimpleShear) {
+  sph::DruckerPragerParams p;
+  p.E = 15e6, p.nu = 0.35, p.phi_deg = 30.0, p.c = 20e3, p.psi_deg = 30.0;
+  const DruckerPrager rate(p);
+  p.stress_update = sph::DpStressUpdate::return_mapping;
+  const DruckerPrager rm(p);
+  const auto a = sph::run_material_point(rate, path(StrainPathKind::simple_shear, 1.0, 5000, 150e3));
+  const auto b = sph::run_material_point(rm, path(StrainPathKind::simple_shear, 1.0, 5000, 150e3));
+  EXPECT_GT(b.back().p, 1.2 * 150e3);
+  EXPECT_NEAR(b.back().p, a.back().p, 1e-3 * a.back().p);
+  EXPECT_NEAR(b.back().stress(0, 1), a.back().stress(0, 1), 1e-3 * a.back().stress(0, 1));
+  EXPECT_NEAR(b.back().plastic_volumetric_strain, a.back().plastic_volumetric_strain,
+              1e-2 * a.back().plastic_volumetric_strain);
+  for (const auto& r : b) {
+    if (!r.plastic) continue;
+    ASSERT_NEAR(r.sqrt_j2, rm.k_c() + 3.0 * rm.alpha_phi() * r.p, 1e-9 * r.sqrt_j2);
+  }
+}
+
 // Triaxial compression at constant lateral stress: elastic dsigma_yy/deps_yy = E and eps_xx/eps_yy = -nu; the
 // limit q = (k_c + 3 alpha_phi sigma_c) / (1/sqrt(3) - alpha_phi) from f = 0 with sqrt(J2) = q/sqrt(3),
 // I1 = -3 sigma_c - q; with psi = 0 the volume stops changing once the stress is at the limit.
@@ -204,7 +226,12 @@ TEST(MaterialPoint, ReaderReadsEveryKey) {
   const auto& m = std::get<DruckerPrager>(setup.material);
   EXPECT_EQ(m.params().fit, sph::DpFit::plane_strain_associated);
   EXPECT_TRUE(m.params().tension_cracking);
+  EXPECT_EQ(m.params().stress_update, sph::DpStressUpdate::bui2008);  // the default
   EXPECT_EQ(m.params().c, 20e3);
+  const auto rm = sph::read_material_point(sph::io::Config::parse(
+      with("\"plane_strain_associated\"", "\"plane_strain_associated\"\nstress_update = \"return_mapping\""),
+      "point.toml"));
+  EXPECT_EQ(std::get<DruckerPrager>(rm.material).params().stress_update, sph::DpStressUpdate::return_mapping);
   EXPECT_EQ(setup.path.kind, StrainPathKind::simple_shear);
   EXPECT_EQ(setup.path.steps, 100);
   EXPECT_EQ(setup.path.initial_stress(1, 1), -150e3);
@@ -227,6 +254,8 @@ TEST(MaterialPoint, ReaderRejectsBadValuesAndMisspeltKeys) {
   EXPECT_THAT(error_of(with("\"plane_strain_associated\"", "\"mohr_coulomb\"")),
               AllOf(HasSubstr("'material.fit'"), HasSubstr("mohr_coulomb"), HasSubstr("plane_strain_nonassociated"),
                     HasSubstr("inner_cone"), HasSubstr("outer_cone")));
+  EXPECT_THAT(error_of(with("\"plane_strain_associated\"", "\"plane_strain_associated\"\nstress_update = \"implicit\"")),
+              AllOf(HasSubstr("'material.stress_update'"), HasSubstr("implicit"), HasSubstr("return_mapping")));
   EXPECT_THAT(error_of(with("\"drucker_prager\"", "\"cam_clay\"")),
               AllOf(HasSubstr("'material.model'"), HasSubstr("linear_elastic")));
   EXPECT_THAT(error_of(with("\"simple_shear\"", "\"shear\"")), AllOf(HasSubstr("'path.kind'"), HasSubstr("triaxial")));

@@ -42,6 +42,18 @@
 ///   d eps_p = dt lambda_dot (alpha_psi I + s / (2 sqrt(J2))) - [ds_ret / (2 G) + dI1_ret / (9 K) I],
 /// the flow-rule part (paper Eq. 24 with Eq. 33) plus the strain that the return's stress correction
 /// (ds_ret, dI1_ret) stands for under Hooke's law.
+///
+/// `stress_update = "return_mapping"` replaces the rate form's corrector and return by the implicit
+/// (backward Euler) closest-point return of de Souza Neto, Peric & Owen (2008), Computational Methods for
+/// Plasticity, Wiley, §8.3.3 (Box 8.9; their eta = 3 alpha_phi, eta_bar = 3 alpha_psi, perfect plasticity):
+/// the elastic trial sigma* = sigma_n + dt (2 G e_dot + K eps_dot_kk I + sigma omega^T + omega sigma); if
+/// f* > 0, dgamma = f* / (G + 9 K alpha_phi alpha_psi) and
+///   s = (1 - G dgamma / sqrt(J2*)) s*,   I1 = I1* - 9 K alpha_psi dgamma   (f = 0 exactly),
+/// valid while G dgamma <= sqrt(J2*); otherwise the return is to the apex, s = 0, I1 = k_c / alpha_phi.
+/// The plastic strain increment is the strain the correction stands for under Hooke's law, and its
+/// volumetric part (dilatancy, 3 alpha_psi dgamma on the cone) is in the stress (the rate form's scaling
+/// back keeps I1 and so carries no dilatancy). This return needs no tension-cracking step: a trial point
+/// beyond the apex goes to the apex.
 #include <sph/core/types.hpp>
 #include <sph/materials/linear_elastic.hpp>
 
@@ -69,6 +81,17 @@ enum class DpFit {
   outer_cone,
 };
 
+/// How the stress is advanced over a step (see the header).
+enum class DpStressUpdate {
+  bui2008,         ///< rate form (paper Eq. 35) by forward Euler, then tension cracking and scaling back
+  return_mapping,  ///< elastic trial, then the implicit closest-point return (de Souza Neto et al. 2008)
+};
+std::string_view to_string(DpStressUpdate u);
+/// Every stress update's name ("bui2008", "return_mapping").
+const std::vector<std::string>& dp_stress_update_names();
+/// The stress update called `name`; std::invalid_argument listing the valid names otherwise.
+DpStressUpdate parse_dp_stress_update(std::string_view name);
+
 /// The name of a fit as used in case files and reports ("plane_strain_associated", ...).
 std::string_view to_string(DpFit fit);
 /// Every fit's name, in declaration order.
@@ -91,6 +114,7 @@ struct DruckerPragerParams {
   Real psi_deg = std::numeric_limits<Real>::quiet_NaN();  ///< dilatancy angle [degrees], in [0, phi]
   DpFit fit = DpFit::plane_strain_associated;             ///< the paper's fit by default
   bool tension_cracking = true;                           ///< Bui 2008 tension-cracking treatment
+  DpStressUpdate stress_update = DpStressUpdate::bui2008;  ///< the paper's rate form by default
 };
 
 /// Internal variables of a Drucker-Prager point.
@@ -142,7 +166,14 @@ class DruckerPrager {
   /// dt, then the return to the surface; updates `state`. Pure otherwise (const, no I/O, no globals).
   Tensor3 update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt, DpState& state) const;
 
+  /// The closest-point return of a trial stress (see the header); dgamma (>= 0, 0 when f* <= 0) is the
+  /// plastic multiplier increment. A stress with f <= 0 comes back unchanged.
+  Tensor3 closest_point_return(const Tensor3& trial, Real& dgamma) const;
+
  private:
+  Tensor3 update_return_mapping(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
+                                DpState& state) const;
+
   DruckerPragerParams params_;
   ElasticModuli moduli_;
   Real alpha_phi_;

@@ -16,7 +16,8 @@
 ///
 /// Case file (TOML, every key checked, SI units, angles in degrees):
 ///   [material]  model = "drucker_prager" | "linear_elastic";  E, nu;
-///               drucker_prager also: phi, c, psi, fit (see dp_fit_names()), tension_cracking (optional, true)
+///               drucker_prager also: phi, c, psi, fit (see dp_fit_names()), tension_cracking (optional, true),
+///               stress_update (optional, "bui2008"; see dp_stress_update_names())
 ///   [path]      kind = "simple_shear" | "triaxial" | "oedometer"; rate [1/s]; steps; dt [s];
 ///               initial_stress = [sxx, syy, szz] [Pa]; output_every (optional, 1)
 /// CSV columns (std::ofstream, 17 significant digits): time, exx, eyy, ezz, exy, eyz, exz, sxx, syy, szz,
