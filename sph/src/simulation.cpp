@@ -393,7 +393,8 @@ template <int Dim, class K>
   const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
   const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
   const Mat<Dim> sum = (si + sj).template topLeftCorner<Dim, Dim>();
-  return mj * ((sum / (rhoi * rhoj)) * gradW - Pi * gradW);
+  // One division for the pair: Eigen divides a matrix by a scalar element by element (Dim^2 divisions).
+  return mj * ((sum * gradW) * (1.0 / (rhoi * rhoj)) - Pi * gradW);
 }
 
 }  // namespace
@@ -729,6 +730,10 @@ void Simulation<Dim>::soil_forces() {
           F.artificial_stress.template particle_term<Dim>(p.stress[i], p.rho[i]);
     });
   }
+  for (const auto& F : soils_)
+    if (!F.external_acceleration.empty() && F.external_acceleration.size() != static_cast<std::size_t>(F.particles.size()))
+      throw std::logic_error(fmt::format("soil set '{}': external_acceleration has {} entries for {} particles",
+                                         F.particles.name(), F.external_acceleration.size(), F.particles.size()));
   std::visit(
       [&](const auto& W) {
         for (std::size_t a = 0; a < soils_.size(); ++a) {
@@ -770,6 +775,7 @@ void Simulation<Dim>::soil_forces() {
               });
             }
             if (coupled_ && F.seepage.enabled()) acc += pore_water_force(a, i, W);
+            if (!F.external_acceleration.empty()) acc += F.external_acceleration[static_cast<std::size_t>(i)];
             p.dvdt[i] = acc - F.damping * p.v[i];
           });
         }

@@ -448,6 +448,32 @@ TEST(Simulation, OneSidedWallAboveTheLowWaterServesTheHighSide) {
   EXPECT_GE(checked, 3);
 }
 
+// A prescribed external acceleration enters the soil's momentum equation: from rest, with no gravity and a uniform
+// initial stress, one step moves only the loaded particles' velocity by dt a (the others' by what the stress and
+// walls give them, the same as without the load), and a table of the wrong size is refused.
+TEST(SoilSimulation, ExternalAccelerationIsAddedToTheLoadedParticles) {
+  auto plain = make(kShear, 0.02);
+  auto loaded = make(kShear, 0.02);
+  auto& S = loaded->soils()[0];
+  const auto n = static_cast<std::size_t>(S.particles.size());
+  S.external_acceleration.assign(n, sph::Vec<2>::Zero());
+  const sph::Vec<2> a(0.0, -250.0);
+  S.external_acceleration[3] = a;
+  plain->step();
+  loaded->step();
+  const auto& p = plain->soils()[0].particles;
+  const auto& q = S.particles;
+  const double dt = loaded->time();
+  EXPECT_NEAR((q.v[3] - p.v[3] - dt * a).norm(), 0.0, 1e-12);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i != 3) {
+      ASSERT_EQ(p.v[static_cast<sph::Index>(i)], q.v[static_cast<sph::Index>(i)]) << i;
+    }
+  }
+  S.external_acceleration.resize(n - 1);
+  EXPECT_THROW(loaded->step(), std::logic_error);
+}
+
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
   const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
   std::filesystem::create_directories(dir);

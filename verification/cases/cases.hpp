@@ -16,6 +16,7 @@ std::unique_ptr<Case> make_column_collapse();
 std::unique_ptr<Case> make_bearing_capacity_clay();
 std::unique_ptr<Case> make_bearing_capacity_sand();
 std::unique_ptr<Case> make_falling_head();
+std::unique_ptr<Case> make_consolidation();
 std::unique_ptr<Case> make_sheet_pile_seepage();
 
 }  // namespace sph::verify

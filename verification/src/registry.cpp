@@ -37,6 +37,9 @@ const std::vector<CaseInfo>& registered_cases() {
       {"falling_head",
        "Falling-head permeability test (paper 5.3): soil-water coupling against Darcy's law for three permeabilities",
        make_falling_head},
+      {"consolidation",
+       "One-dimensional consolidation of a loaded saturated column: pore pressure and settlement against Terzaghi",
+       make_consolidation},
       {"sheet_pile_seepage",
        "Seepage under a sheet pile (paper 6.2), skeleton held: discharge and prism gradient against an independent "
        "steady-seepage solution",

@@ -106,6 +106,10 @@ struct SoilSet {
   /// Coupling to the water sets (physics/seepage.hpp): off unless permeability > 0. With it rho0 and the particle
   /// densities are the soil's partial density (1 - n) rho_grain and the stress is the effective stress.
   Seepage seepage{};
+  /// Prescribed external acceleration of each particle [m/s^2], added to its momentum equation (a surface load
+  /// on a row of particles: q dx / m per particle). Empty = none; otherwise one entry per particle. Set by the
+  /// caller (a verification case) between steps; not read from case files and not checkpointed.
+  std::vector<Vec<Dim>> external_acceleration{};
   std::vector<Real> pore_pressure{};  ///< p_w interpolated from the water at each particle (scratch) [Pa]
   std::vector<Vec<Dim>> drag{};       ///< acceleration from the water's drag (scratch) [m/s^2]
 
