@@ -173,8 +173,8 @@ std::string describe(const PointMaterial& material) {
     return fmt::format(
         "drucker_prager E = {} Pa, nu = {}, phi = {} deg, c = {} Pa, psi = {} deg, fit = {}, tension_cracking = {}, "
         "stress_update = {}; K = {} Pa, G = {} Pa, alpha_phi = {}, alpha_psi = {}, k_c = {} Pa",
-        p.E, p.nu, p.phi_deg, p.c, p.psi_deg, to_string(p.fit), p.tension_cracking, to_string(p.stress_update), dp->bulk_modulus(),
-        dp->shear_modulus(), dp->alpha_phi(), dp->alpha_psi(), dp->k_c());
+        p.E, p.nu, p.phi_deg, p.c, p.psi_deg, to_string(p.fit), p.tension_cracking, to_string(p.stress_update),
+        dp->bulk_modulus(), dp->shear_modulus(), dp->alpha_phi(), dp->alpha_psi(), dp->k_c());
   }
   const auto& le = std::get<LinearElastic>(material);
   return fmt::format("linear_elastic E = {} Pa, nu = {}; K = {} Pa, G = {} Pa", le.params().E, le.params().nu,

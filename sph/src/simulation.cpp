@@ -731,7 +731,8 @@ void Simulation<Dim>::soil_forces() {
     });
   }
   for (const auto& F : soils_)
-    if (!F.external_acceleration.empty() && F.external_acceleration.size() != static_cast<std::size_t>(F.particles.size()))
+    if (!F.external_acceleration.empty() &&
+        F.external_acceleration.size() != static_cast<std::size_t>(F.particles.size()))
       throw std::logic_error(fmt::format("soil set '{}': external_acceleration has {} entries for {} particles",
                                          F.particles.name(), F.external_acceleration.size(), F.particles.size()));
   std::visit(

@@ -297,8 +297,7 @@ TEST(DruckerPrager, ClosestPointReturnIsOnTheConeAlongTheFlowDirection) {
             if (G * dgamma < sqrt_j2) {
               ++cone;
               // sigma = sigma* - D : dgamma dg/dsigma = sigma* - dgamma (G s*/sqrt J2* + 3 K alpha_psi I).
-              const Tensor3 expected =
-                  trial - dgamma * ((G / sqrt_j2) * s_tr + (3.0 * K * m.alpha_psi()) * kI);
+              const Tensor3 expected = trial - dgamma * ((G / sqrt_j2) * s_tr + (3.0 * K * m.alpha_psi()) * kI);
               EXPECT_LT((r - expected).norm(), 1e-12 * scale);
               EXPECT_NEAR(dgamma, m.yield_function(trial) / (G + 9.0 * K * m.alpha_phi() * m.alpha_psi()),
                           1e-14 * scale / G);

@@ -254,8 +254,9 @@ TEST(MaterialPoint, ReaderRejectsBadValuesAndMisspeltKeys) {
   EXPECT_THAT(error_of(with("\"plane_strain_associated\"", "\"mohr_coulomb\"")),
               AllOf(HasSubstr("'material.fit'"), HasSubstr("mohr_coulomb"), HasSubstr("plane_strain_nonassociated"),
                     HasSubstr("inner_cone"), HasSubstr("outer_cone")));
-  EXPECT_THAT(error_of(with("\"plane_strain_associated\"", "\"plane_strain_associated\"\nstress_update = \"implicit\"")),
-              AllOf(HasSubstr("'material.stress_update'"), HasSubstr("implicit"), HasSubstr("return_mapping")));
+  EXPECT_THAT(
+      error_of(with("\"plane_strain_associated\"", "\"plane_strain_associated\"\nstress_update = \"implicit\"")),
+      AllOf(HasSubstr("'material.stress_update'"), HasSubstr("implicit"), HasSubstr("return_mapping")));
   EXPECT_THAT(error_of(with("\"drucker_prager\"", "\"cam_clay\"")),
               AllOf(HasSubstr("'material.model'"), HasSubstr("linear_elastic")));
   EXPECT_THAT(error_of(with("\"simple_shear\"", "\"shear\"")), AllOf(HasSubstr("'path.kind'"), HasSubstr("triaxial")));

@@ -40,7 +40,8 @@ Real terzaghi_pressure(Real z_over_H, Real T) {
     const Real a = 2.0 * std::sqrt(T);
     Real sum = 0.0;
     for (int k = 0; k < kImages; ++k)
-      sum += (k % 2 == 0 ? 1.0 : -1.0) * (std::erfc((2.0 * k + z_over_H) / a) + std::erfc((2.0 * k + 2.0 - z_over_H) / a));
+      sum +=
+          (k % 2 == 0 ? 1.0 : -1.0) * (std::erfc((2.0 * k + z_over_H) / a) + std::erfc((2.0 * k + 2.0 - z_over_H) / a));
     return 1.0 - sum;
   }
   return fourier(T, [&](Real M, Real e) { return 2.0 / M * std::sin(M * z_over_H) * e; });
@@ -61,7 +62,9 @@ Real terzaghi_degree(Real T) {
 Real terzaghi_pressure_fourier(Real z_over_H, Real T) {
   return fourier(T, [&](Real M, Real e) { return 2.0 / M * std::sin(M * z_over_H) * e; });
 }
-Real terzaghi_degree_fourier(Real T) { return 1.0 - fourier(T, [](Real M, Real e) { return 2.0 / (M * M) * e; }); }
+Real terzaghi_degree_fourier(Real T) {
+  return 1.0 - fourier(T, [](Real M, Real e) { return 2.0 / (M * M) * e; });
+}
 
 namespace {
 
@@ -91,8 +94,8 @@ Real Consolidation::pressure(Real z, Real t) const {
 
 Real Consolidation::mean_pressure(Real t) const {
   // mean_z f(z, T) = 1 - U(T).
-  return B() * integrate([&](Real tau) { return load_rate(tau) * (1.0 - terzaghi_degree(time_factor(t - tau))); },
-                         0.0, std::min(t, ramp));
+  return B() * integrate([&](Real tau) { return load_rate(tau) * (1.0 - terzaghi_degree(time_factor(t - tau))); }, 0.0,
+                         std::min(t, ramp));
 }
 
 Real Consolidation::settlement(Real t) const { return m_v * H * (load(t) - mean_pressure(t)); }

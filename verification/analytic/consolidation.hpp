@@ -4,8 +4,8 @@
 ///
 /// Layer of thickness H drained at the top (z = 0) and impermeable at the base (z = H), laterally confined, total
 /// vertical stress raised by q(t) from t = 0. With m_v = 1 / E_oed the skeleton's compressibility, beta = 1 / K_w
-/// the fluid's, incompressible grains and porosity n (Verruijt, Soil Mechanics, Delft 2012, §15.2; Biot 1941 in
-/// one dimension), the excess pore pressure obeys
+/// the fluid's, incompressible grains and porosity n (Verruijt, Soil Mechanics, Delft University of Technology 2012,
+/// the storage equation and Terzaghi's problem; Biot 1941 in one dimension), the excess pore pressure obeys
 ///   (m_v + n beta) du/dt = (k / gamma_w) d2u/dz2 + m_v dq/dt,   u(0, t) = 0,   du/dz(H, t) = 0,
 /// so c_v = k / (gamma_w (m_v + n beta)) and a load step q gives the undrained pressure u0 = q m_v / (m_v + n beta)
 /// (u0 = q for incompressible water: Terzaghi). The response to a unit step of u0 is the series
@@ -30,10 +30,10 @@ Real terzaghi_pressure_fourier(Real z_over_H, Real T);
 Real terzaghi_degree_fourier(Real T);
 
 struct Consolidation {
-  Real H = 0.0;             ///< drainage path (layer thickness, drained top, impermeable base) [m]
-  Real m_v = 0.0;           ///< skeleton compressibility 1 / E_oed [1/Pa]
-  Real n_beta = 0.0;        ///< porosity over the fluid's bulk modulus, n / K_w [1/Pa]
-  Real k_over_gamma = 0.0;  ///< permeability over the water's unit weight, k / gamma_w [m^2/(Pa s)]
+  Real H = 0.0;                         ///< drainage path (layer thickness, drained top, impermeable base) [m]
+  Real m_v = 0.0;                       ///< skeleton compressibility 1 / E_oed [1/Pa]
+  Real n_beta = 0.0;                    ///< porosity over the fluid's bulk modulus, n / K_w [1/Pa]
+  Real k_over_gamma = 0.0;              ///< permeability over the water's unit weight, k / gamma_w [m^2/(Pa s)]
   std::function<Real(Real)> load;       ///< q(t) [Pa], q(0) = 0
   std::function<Real(Real)> load_rate;  ///< q'(t) [Pa/s], zero after the ramp
   Real ramp = 0.0;                      ///< q' = 0 for t > ramp [s]

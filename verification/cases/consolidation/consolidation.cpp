@@ -3,8 +3,8 @@
 /// consolidation from the surface's settlement and the pressure profiles (isochrones) are compared at every output
 /// time with the one-dimensional theory for a compressible pore fluid and the load's ramp
 /// (analytic/consolidation.hpp).
-#include "cases.hpp"
 #include "consolidation.hpp"
+#include "cases.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/scheme/driver.hpp>
@@ -55,7 +55,8 @@ class Consolidation final : public Case {
     q_ = chk.real("load", io::Bounds::positive());
     ramp_ = chk.real("ramp", io::Bounds::positive());
     start_ = chk.real("start", io::Bounds::non_negative());
-    if (start_ < ramp_) chk.fail("start", fmt::format("= {} s must not precede the end of the ramp, {} s", start_, ramp_));
+    if (start_ < ramp_)
+      chk.fail("start", fmt::format("= {} s must not precede the end of the ramp, {} s", start_, ramp_));
     u_tol_ = chk.real("pressure_tolerance", io::Bounds::positive());
     U_tol_ = chk.real("degree_tolerance", io::Bounds::positive());
     iso_tol_ = chk.real("isochrone_tolerance", io::Bounds::positive());
@@ -70,7 +71,8 @@ class Consolidation final : public Case {
     if (sim.soils().size() != 1 || sim.fluids().size() != 1 || !sim.soils()[0].seepage.enabled())
       config.fail("soil", "consolidation needs one [[soil]] with [soil.seepage] and one [[fluid]]");
     const auto* le = std::get_if<LinearElastic>(&sim.soils()[0].material);
-    if (le == nullptr) config.fail("soil", "consolidation compares with a linear skeleton: use model = \"linear_elastic\"");
+    if (le == nullptr)
+      config.fail("soil", "consolidation compares with a linear skeleton: use model = \"linear_elastic\"");
     const auto& S = sim.soils()[0];
     const auto& F = sim.fluids()[0];
     Real y_lo = 1e300, y_hi = -1e300;
@@ -103,7 +105,7 @@ class Consolidation final : public Case {
   void evaluate(CheckList& checks) override {
     const Real u0 = ref_.B() * q_;
     const std::string theory = fmt::format(
-        "Terzaghi 1-D with a compressible pore fluid (Verruijt 2012, §15.2): c_v = k / (gamma_w (m_v + n / K_w)) = "
+        "Terzaghi 1-D with a compressible pore fluid (Verruijt 2012; Biot 1941): c_v = k / (gamma_w (m_v + n / K_w)) = "
         "{:.4g} m^2/s, u0 = B q, B = m_v / (m_v + n / K_w) = {:.4f}; the load's {} s ramp by Duhamel's integral",
         ref_.c_v(), ref_.B(), ramp_);
     for (const auto& L : levels_) {
@@ -112,11 +114,11 @@ class Consolidation final : public Case {
                      0.0, u_tol_, "-",
                      fmt::format("{}; worst at t = {:.3f} s (T = {:.3f}); base row {:.4f} m below the surface", theory,
                                  L.t_u_error, ref_.time_factor(L.t_u_error), L.z_base));
-      checks.at_most(fmt::format("max |U_sph - U_ref| over t = {}-{} s, {}", start_, end_, tag), L.max_U_error, 0.0,
-                     U_tol_, "-",
-                     fmt::format("degree of consolidation from the settlement, U = (s - s_0) / (s_inf - s_0) with s_0 = "
-                                 "(1 - B) m_v q H, s_inf = m_v q H = {:.4g} m; worst at t = {:.3f} s (T = {:.3f})",
-                                 ref_.m_v * q_ * H_, L.t_U_error, ref_.time_factor(L.t_U_error)));
+      checks.at_most(
+          fmt::format("max |U_sph - U_ref| over t = {}-{} s, {}", start_, end_, tag), L.max_U_error, 0.0, U_tol_, "-",
+          fmt::format("degree of consolidation from the settlement, U = (s - s_0) / (s_inf - s_0) with s_0 = "
+                      "(1 - B) m_v q H, s_inf = m_v q H = {:.4g} m; worst at t = {:.3f} s (T = {:.3f})",
+                      ref_.m_v * q_ * H_, L.t_U_error, ref_.time_factor(L.t_U_error)));
       for (std::size_t j = 0; j < L.isochrones.size(); ++j)
         checks.at_most(fmt::format("RMS of (u_sph - u_ref) / u0 over the rows at T = {}, {}", L.isochrones[j].T, tag),
                        L.isochrone_rms[j], 0.0, iso_tol_, "-",
@@ -172,7 +174,8 @@ class Consolidation final : public Case {
     std::vector<Real> u(static_cast<std::size_t>(S.particles.size()), std::nan(""));
     if (S.pore_pressure.size() != u.size()) return u;  // before the first step: not yet interpolated
     for (Index i = 0; i < S.particles.size(); ++i)
-      u[static_cast<std::size_t>(i)] = S.pore_pressure[static_cast<std::size_t>(i)] - rho_g * (h_w - S.particles.x[i][1]);
+      u[static_cast<std::size_t>(i)] =
+          S.pore_pressure[static_cast<std::size_t>(i)] - rho_g * (h_w - S.particles.x[i][1]);
     return u;
   }
 
@@ -204,7 +207,8 @@ class Consolidation final : public Case {
     S.external_acceleration.assign(static_cast<std::size_t>(s.size()), Vec<Dim>::Zero());
     auto apply_load = [&](Real t) {
       const Real q = ref_.load(t);
-      for (const Index i : top_row) S.external_acceleration[static_cast<std::size_t>(i)] = Vec<Dim>(0.0, -q * L.dx / s.mass[i]);
+      for (const Index i : top_row)
+        S.external_acceleration[static_cast<std::size_t>(i)] = Vec<Dim>(0.0, -q * L.dx / s.mass[i]);
     };
     std::vector<Real> iso_t;
     for (const Real T : iso_T_) iso_t.push_back(T * H_ * H_ / ref_.c_v());

@@ -107,13 +107,13 @@ struct DpConstants {
 DpConstants dp_constants(DpFit fit, Real angle_deg, Real cohesion);
 
 struct DruckerPragerParams {
-  Real E = std::numeric_limits<Real>::quiet_NaN();        ///< Young's modulus [Pa], > 0
-  Real nu = std::numeric_limits<Real>::quiet_NaN();       ///< Poisson's ratio, in (-1, 0.5)
-  Real phi_deg = std::numeric_limits<Real>::quiet_NaN();  ///< friction angle [degrees], in [0, 90)
-  Real c = std::numeric_limits<Real>::quiet_NaN();        ///< cohesion [Pa], >= 0
-  Real psi_deg = std::numeric_limits<Real>::quiet_NaN();  ///< dilatancy angle [degrees], in [0, phi]
-  DpFit fit = DpFit::plane_strain_associated;             ///< the paper's fit by default
-  bool tension_cracking = true;                           ///< Bui 2008 tension-cracking treatment
+  Real E = std::numeric_limits<Real>::quiet_NaN();         ///< Young's modulus [Pa], > 0
+  Real nu = std::numeric_limits<Real>::quiet_NaN();        ///< Poisson's ratio, in (-1, 0.5)
+  Real phi_deg = std::numeric_limits<Real>::quiet_NaN();   ///< friction angle [degrees], in [0, 90)
+  Real c = std::numeric_limits<Real>::quiet_NaN();         ///< cohesion [Pa], >= 0
+  Real psi_deg = std::numeric_limits<Real>::quiet_NaN();   ///< dilatancy angle [degrees], in [0, phi]
+  DpFit fit = DpFit::plane_strain_associated;              ///< the paper's fit by default
+  bool tension_cracking = true;                            ///< Bui 2008 tension-cracking treatment
   DpStressUpdate stress_update = DpStressUpdate::bui2008;  ///< the paper's rate form by default
 };
 
