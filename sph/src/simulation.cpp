@@ -124,6 +124,15 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
   if (g > 0.0)
     tighten(lim, fac.body_force * std::sqrt(h_ / g), "body force",
             fmt::format("{} * sqrt(h / |g|) with h = {} m, |g| = {} m/s^2", fac.body_force, h_, g));
+  for (const auto& f : soils_) {  // a prescribed load is a body force too, |g + a_ext| <= |g| + |a_ext|
+    Real a = 0.0;
+    for (const auto& e : f.external_acceleration) a = std::max(a, e.norm());
+    if (a > 0.0)
+      tighten(lim, fac.body_force * std::sqrt(h_ / (g + a)), "body force",
+              fmt::format("{} * sqrt(h / (|g| + max|a_ext|)) with h = {} m, |g| = {} m/s^2, max|a_ext| = {} m/s^2 "
+                          "(the external acceleration of '{}')",
+                          fac.body_force, h_, g, a, f.particles.name()));
+  }
   return lim;
 }
 

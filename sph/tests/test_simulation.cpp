@@ -470,6 +470,10 @@ TEST(SoilSimulation, ExternalAccelerationIsAddedToTheLoadedParticles) {
       ASSERT_EQ(p.v[static_cast<sph::Index>(i)], q.v[static_cast<sph::Index>(i)]) << i;
     }
   }
+  // The load is a body force in the time-step limit: 0.25 sqrt(h / |a|) with h = 0.024 m.
+  S.external_acceleration[3] = sph::Vec<2>(0.0, -2.4e6);
+  EXPECT_NEAR(loaded->stable_dt().dt, 0.25 * std::sqrt(0.024 / 2.4e6), 1e-12);
+  EXPECT_EQ(loaded->stable_dt().name, "body force");
   S.external_acceleration.resize(n - 1);
   EXPECT_THROW(loaded->step(), std::logic_error);
 }

@@ -68,8 +68,10 @@ Real terzaghi_degree_fourier(Real T) {
 
 namespace {
 
-/// GSL's QAGS of g over [a, b] (relative 1e-10); a failure is an error, not a silently wrong reference.
-Real integrate(const std::function<Real(Real)>& g, Real a, Real b) {
+/// GSL's QAGS of g over [a, b] to 1e-10 relative or 1e-11 of the integral's scale `scale` absolute, whichever is met
+/// first. A failure is an error, not a silently wrong reference; GSL_EROUND (round-off kept QAGS from its goal) is
+/// accepted only when the error estimate is below 1e-9 of `scale`.
+Real integrate(const std::function<Real(Real)>& g, Real a, Real b, Real scale) {
   if (!(b > a)) return 0.0;
   gsl_set_error_handler_off();
   gsl_integration_workspace* w = gsl_integration_workspace_alloc(1000);
@@ -77,10 +79,11 @@ Real integrate(const std::function<Real(Real)>& g, Real a, Real b) {
   F.function = [](double x, void* p) { return (*static_cast<const std::function<Real(Real)>*>(p))(x); };
   F.params = const_cast<std::function<Real(Real)>*>(&g);
   double result = 0.0, error = 0.0;
-  const int status = gsl_integration_qags(&F, a, b, 0.0, 1e-10, 1000, w, &result, &error);
+  const int status = gsl_integration_qags(&F, a, b, 1e-11 * scale, 1e-10, 1000, w, &result, &error);
   gsl_integration_workspace_free(w);
-  if (status != 0 && status != GSL_EROUND)
-    throw std::runtime_error(std::string("consolidation reference: GSL quadrature failed: ") + gsl_strerror(status));
+  if (status != 0 && !(status == GSL_EROUND && error <= 1e-9 * scale))
+    throw std::runtime_error(std::string("consolidation reference: GSL quadrature failed: ") + gsl_strerror(status) +
+                             " (error estimate " + std::to_string(error) + ")");
   return result;
 }
 
@@ -89,15 +92,21 @@ Real integrate(const std::function<Real(Real)>& g, Real a, Real b) {
 Real Consolidation::pressure(Real z, Real t) const {
   const Real z_H = z / H;
   return B() * integrate([&](Real tau) { return load_rate(tau) * terzaghi_pressure(z_H, time_factor(t - tau)); }, 0.0,
-                         std::min(t, ramp));
+                         std::min(t, ramp), std::abs(load(t)) + 1.0);
 }
 
 Real Consolidation::mean_pressure(Real t) const {
   // mean_z f(z, T) = 1 - U(T).
   return B() * integrate([&](Real tau) { return load_rate(tau) * (1.0 - terzaghi_degree(time_factor(t - tau))); }, 0.0,
-                         std::min(t, ramp));
+                         std::min(t, ramp), std::abs(load(t)) + 1.0);
 }
 
 Real Consolidation::settlement(Real t) const { return m_v * H * (load(t) - mean_pressure(t)); }
+
+Real Consolidation::settlement_at(Real z0, Real t) const {
+  // int_z0^H u dz = H mean(u) - int_0^z0 u dz; the last by quadrature over z of the Duhamel integral.
+  const Real top = integrate([&](Real z) { return pressure(z, t); }, 0.0, z0, (std::abs(load(t)) + 1.0) * z0);
+  return m_v * (load(t) * (H - z0) - (H * mean_pressure(t) - top));
+}
 
 }  // namespace sph::verify::analytic

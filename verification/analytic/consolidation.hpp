@@ -47,6 +47,8 @@ struct Consolidation {
   Real mean_pressure(Real t) const;
   /// Settlement of the top [m] (compression positive).
   Real settlement(Real t) const;
+  /// Downward displacement of a point at depth z0 below the top [m]: m_v int_z0^H (q - u) dz.
+  Real settlement_at(Real z0, Real t) const;
 };
 
 }  // namespace sph::verify::analytic

@@ -51,7 +51,7 @@ def main(out):
             ax_U.plot(Tk, [c["U_step"][j] for j in keep], "k--", lw=0.8, label="Terzaghi, step load")
             ax_u.plot(Tk, [c["u_base_ref_Pa"][j] / 1e3 for j in keep], "k-", lw=1.2, label="reference")
             ax_s.plot([c["t_s"][j] for j in keep], [1e3 * c["settlement_ref_m"][j] for j in keep], "k-", lw=1.2,
-                      label="reference")
+                      label=f"reference (depth {dx / 2:g} m)")
             t_start = start * meta["c_v"] / meta["H"] ** 2
             for ax in (ax_U, ax_u):
                 ax.axvline(t_start, color="0.6", lw=0.8, ls=":")
@@ -66,7 +66,7 @@ def main(out):
     ax_u.set_title("base of the layer (impermeable)")
     ax_u.legend(fontsize=8)
     ax_s.set_xlabel("t [s]")
-    ax_s.set_ylabel("settlement of the surface [mm]")
+    ax_s.set_ylabel("settlement of the top row [mm]")
     ax_s.legend(fontsize=8)
     for k, path in enumerate(sorted(glob.glob(os.path.join(out, "isochrones_*.csv")))):
         _, c = read(path)

@@ -96,6 +96,10 @@ class Consolidation final : public Case {
     ref_.load_rate = [q, tr](Real t) { return t >= tr || t < 0.0 ? 0.0 : q * 0.5 * pi / tr * std::sin(pi * t / tr); };
     series_every_ = scene.output.series_every;
     if (!(series_every_ > 0.0)) config.fail("output", "series_every must be > 0 (the checks' output times)");
+    for (const Real T : iso_T_)
+      if (T * H_ * H_ / ref_.c_v() > end_)
+        chk.fail("isochrones", fmt::format("T = {} is reached at t = {:.4g} s, after the tier's end = {} s", T,
+                                           T * H_ * H_ / ref_.c_v(), end_));
   }
 
   void run(const RunContext& ctx) override {
@@ -116,9 +120,10 @@ class Consolidation final : public Case {
                                  L.t_u_error, ref_.time_factor(L.t_u_error), L.z_base));
       checks.at_most(
           fmt::format("max |U_sph - U_ref| over t = {}-{} s, {}", start_, end_, tag), L.max_U_error, 0.0, U_tol_, "-",
-          fmt::format("degree of consolidation from the settlement, U = (s - s_0) / (s_inf - s_0) with s_0 = "
-                      "(1 - B) m_v q H, s_inf = m_v q H = {:.4g} m; worst at t = {:.3f} s (T = {:.3f})",
-                      ref_.m_v * q_ * H_, L.t_U_error, ref_.time_factor(L.t_U_error)));
+          fmt::format("degree of consolidation from the settlement of the top row's centres (depth dx/2), U = (s - "
+                      "s_0) / (s_inf - s_0), s_inf = m_v q (H - dx/2) = {:.4g} m, s_0 = (1 - B) s_inf, against the "
+                      "reference's U at the same depth; worst at t = {:.3f} s (T = {:.3f})",
+                      ref_.m_v * q_ * (H_ - 0.5 * L.dx), L.t_U_error, ref_.time_factor(L.t_U_error)));
       for (std::size_t j = 0; j < L.isochrones.size(); ++j)
         checks.at_most(fmt::format("RMS of (u_sph - u_ref) / u0 over the rows at T = {}, {}", L.isochrones[j].T, tag),
                        L.isochrone_rms[j], 0.0, iso_tol_, "-",
@@ -126,8 +131,10 @@ class Consolidation final : public Case {
                                    L.isochrones[j].z.size()));
       checks.info(fmt::format("u_base / u0 at t = {} s, {}", start_, tag), L.u_start / u0, "-",
                   fmt::format("reference {:.4f} (the base has barely drained by then)", L.u_start_ref / u0));
-      checks.at_most(fmt::format("relative change of the water mass, {}", tag), L.mass_error, 0.0, 1e-12, "-",
-                     fmt::format("mass conservation: {} water particles of constant mass", L.water));
+      checks.info(fmt::format("relative change of the water mass, {}", tag), L.mass_error, "-",
+                  fmt::format("{} water particles; their masses are constant and none can leave (validate_state stops "
+                              "a run that loses one), so this is a record, not a check",
+                              L.water));
     }
   }
 
@@ -216,7 +223,7 @@ class Consolidation final : public Case {
     std::vector<Observer<Dim>> obs;
     obs.push_back({0.0, [&](const Simulation<Dim>& sm) {
                      apply_load(sm.time());  // the load of the next step
-                     // Isochrones at the first step at or after each time (the step is 1/500 of the smallest).
+                     // Isochrones at the first step at or after each time (the step is 1/3200 of the smallest).
                      while (next_iso < iso_t.size() && sm.time() >= iso_t[next_iso] - 1e-12) {
                        const auto u = excess(sm, L.dx);
                        Isochrone c{iso_T_[next_iso], sm.time(), std::vector<Real>(static_cast<std::size_t>(rows), 0.0),
@@ -262,9 +269,11 @@ class Consolidation final : public Case {
     write(L, ctx, k);
   }
 
-  /// U from a settlement: (s - s_0) / (s_inf - s_0), s_0 = (1 - B) m_v q H the undrained settlement of the full load.
-  Real degree(Real settlement) const {
-    const Real s_inf = ref_.m_v * q_ * H_, s_0 = (1.0 - ref_.B()) * s_inf;
+  /// U from the settlement of the top row's centres, at depth z0 = dx/2 (the row that is measured):
+  /// (s - s_0) / (s_inf - s_0) with s_inf = m_v q (H - z0) and s_0 = (1 - B) s_inf, the undrained settlement of the
+  /// full load there. The reference's U is taken at the same depth (Consolidation::settlement_at).
+  Real degree(Real settlement, Real z0) const {
+    const Real s_inf = ref_.m_v * q_ * (H_ - z0), s_0 = (1.0 - ref_.B()) * s_inf;
     return (settlement - s_0) / (s_inf - s_0);
   }
 
@@ -277,7 +286,8 @@ class Consolidation final : public Case {
       if (first) L.u_start = smp.u_base, L.u_start_ref = u_ref, first = false;
       const Real eu = std::abs(smp.u_base - u_ref) / u0;
       if (eu > L.max_u_error) L.max_u_error = eu, L.t_u_error = smp.t;
-      const Real eU = std::abs(degree(smp.settlement) - degree(ref_.settlement(smp.t)));
+      const Real z0 = 0.5 * L.dx;
+      const Real eU = std::abs(degree(smp.settlement, z0) - degree(ref_.settlement_at(z0, smp.t), z0));
       if (eU > L.max_U_error) L.max_U_error = eU, L.t_U_error = smp.t;
     }
     for (const auto& c : L.isochrones) {
@@ -299,10 +309,11 @@ class Consolidation final : public Case {
                L.dx, H_, q_, ramp_, ref_.c_v(), ref_.B(), ref_.m_v, start_)
         << "t_s,T,load_Pa,level_m,u_base_Pa,u_base_ref_Pa,settlement_m,settlement_ref_m,U_sph,U_ref,U_step\n";
     for (const auto& smp : L.series) {
-      const Real T = ref_.time_factor(smp.t), s_ref = ref_.settlement(smp.t);
+      const Real z0 = 0.5 * L.dx;
+      const Real T = ref_.time_factor(smp.t), s_ref = ref_.settlement_at(z0, smp.t);
       csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", smp.t, T, smp.load, smp.level, smp.u_base,
-                         ref_.pressure(L.z_base, smp.t), smp.settlement, s_ref, degree(smp.settlement), degree(s_ref),
-                         analytic::terzaghi_degree(T));
+                         ref_.pressure(L.z_base, smp.t), smp.settlement, s_ref, degree(smp.settlement, z0),
+                         degree(s_ref, z0), analytic::terzaghi_degree(T));
     }
     std::ofstream iso(ctx.out_dir / fmt::format("isochrones_{}.csv", k));
     iso << fmt::format("# consolidation isochrones, dx = {} m, H = {} m, u0 = B q = {} Pa\n", L.dx, H_, u0)

@@ -166,8 +166,10 @@ class DruckerPrager {
   /// dt, then the return to the surface; updates `state`. Pure otherwise (const, no I/O, no globals).
   Tensor3 update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt, DpState& state) const;
 
-  /// The closest-point return of a trial stress (see the header); dgamma (>= 0, 0 when f* <= 0) is the
-  /// plastic multiplier increment. A stress with f <= 0 comes back unchanged.
+  /// The closest-point return of a trial stress (see the header). dgamma (>= 0, 0 when f* <= 0) is the cone
+  /// return's multiplier f* / (G + 9 K alpha_phi alpha_psi), also on an apex return (where it is not the apex's
+  /// multiplier; the plastic strain is always the elastic image of the correction). A stress with f <= 0 comes back
+  /// unchanged.
   Tensor3 closest_point_return(const Tensor3& trial, Real& dgamma) const;
 
  private:
