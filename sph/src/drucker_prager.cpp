@@ -18,6 +18,20 @@ constexpr Real kOnSurface = 1e-12;
 
 Real radians(Real deg) { return deg * pi / 180.0; }
 
+/// The strain a stress correction stands for under Hooke's law, C^-1 : correction (the plastic strain of a return
+/// is its negative).
+Tensor3 elastic_strain_of(const Tensor3& correction, const ElasticModuli& m) {
+  return deviator(correction) / (2.0 * m.G) + (correction.trace() / (9.0 * m.K)) * Tensor3::Identity();
+}
+
+/// Adds a plastic step's strain increment to the point's accumulated measures and marks it yielded.
+void accumulate_plastic_strain(DpState& state, const Tensor3& d_eps_p) {
+  state.yielded = true;
+  const Tensor3 de = deviator(d_eps_p);
+  state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
+  state.plastic_volumetric_strain += d_eps_p.trace();
+}
+
 }  // namespace
 
 std::string_view to_string(DpFit fit) {
@@ -172,15 +186,7 @@ Tensor3 DruckerPrager::update_return_mapping(const Tensor3& stress, const Tensor
   const Tensor3 out = closest_point_return(trial, dgamma);
   state.lambda_dot = dgamma / dt;
   state.plastic = dgamma > 0.0;
-  if (state.plastic) {
-    const Tensor3 correction = out - trial;
-    const Tensor3 d_eps_p =
-        -(deviator(correction) / (2.0 * moduli_.G) + (correction.trace() / (9.0 * moduli_.K)) * Tensor3::Identity());
-    state.yielded = true;
-    const Tensor3 de = deviator(d_eps_p);
-    state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
-    state.plastic_volumetric_strain += d_eps_p.trace();
-  }
+  if (state.plastic) accumulate_plastic_strain(state, -elastic_strain_of(out - trial, moduli_));
   return out;
 }
 
@@ -219,16 +225,11 @@ Tensor3 DruckerPrager::update(const Tensor3& stress, const Tensor3& strain_rate,
   if (lambda_dot > 0.0) d_eps_p += (dt * lambda_dot) * (alpha_psi_ * Tensor3::Identity() + s / (2.0 * sqrt_j2));
   const Tensor3 correction = out - trial;
   const bool returned = (correction.array() != 0.0).any();
-  if (returned) d_eps_p -= deviator(correction) / (2.0 * G) + (correction.trace() / (9.0 * K)) * Tensor3::Identity();
+  if (returned) d_eps_p -= elastic_strain_of(correction, moduli_);
 
   state.lambda_dot = lambda_dot;
   state.plastic = lambda_dot > 0.0 || returned;
-  if (state.plastic) {
-    state.yielded = true;
-    const Tensor3 de = deviator(d_eps_p);
-    state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
-    state.plastic_volumetric_strain += d_eps_p.trace();
-  }
+  if (state.plastic) accumulate_plastic_strain(state, d_eps_p);
   return out;
 }
 

@@ -1,7 +1,6 @@
 """Figures of consolidation: degree of consolidation against the time factor (SPH from the settlement, Terzaghi's
 step-load curve and the reference with the load ramp), the base's excess pore pressure against T, the isochrones
 u/u0 against depth at the checked time factors, and the settlement against time."""
-import csv
 import glob
 import os
 import sys
@@ -10,22 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        head = f.readline()
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    meta = {}
-    for part in head.split(",")[1:]:  # "# consolidation, dx = 0.01 m, H = 0.3 m, ..."
-        if "=" in part:
-            key, value = part.split("=")[0], part.split("=")[-1]
-            try:
-                meta[key.strip()] = float(value.strip().split()[0])
-            except ValueError:
-                pass
-    cols = {k: [float(r[k]) for r in rows] for k in rows[0]}
-    return meta, cols
+from series_csv import read  # noqa: E402
 
 
 def main(out):

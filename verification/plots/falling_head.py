@@ -10,18 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        head = f.readline()
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    meta = {}
-    for part in head.split(",")[1:]:  # "# falling head, k = 0.01 m/s, dx = 0.01 m, L = ..."
-        key, value = part.split("=")
-        meta[key.strip()] = float(value.strip().split()[0])
-    cols = {k: [float(r[k]) for r in rows] for k in rows[0]}
-    return meta, cols
+from series_csv import read  # noqa: E402
 
 
 def main(out):

@@ -5,6 +5,7 @@
 /// (analytic/consolidation.hpp).
 #include "consolidation.hpp"
 #include "cases.hpp"
+#include "reservoir.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/scheme/driver.hpp>
@@ -24,13 +25,15 @@ constexpr int Dim = 2;
 
 struct Sample {
   Real t = 0, load = 0, level = 0;
-  Real u_base = 0;      ///< mean excess pore pressure of the bottom row of soil particles [Pa]
-  Real settlement = 0;  ///< mean downward displacement of the top row of soil particles [m]
+  Real u_base = 0;                          ///< mean excess pore pressure of the bottom row of soil particles [Pa]
+  Real settlement = 0;                      ///< mean downward displacement of the top row of soil particles [m]
+  Real u_base_ref = 0, settlement_ref = 0;  ///< the reference at the same depths (set by evaluate_level)
 };
 
 struct Isochrone {
   Real T = 0, t = 0;
-  std::vector<Real> z, u;  ///< row depth below the surface [m] and its mean excess pore pressure [Pa]
+  std::vector<Real> z, u;     ///< row depth below the surface [m] and its mean excess pore pressure [Pa]
+  std::vector<Real> u_ref{};  ///< the reference at those depths (set by evaluate_level)
 };
 
 struct Level {
@@ -139,16 +142,8 @@ class Consolidation final : public Case {
   }
 
  private:
-  /// Level of the free water: the mean height of its top particle row plus dx/2.
-  static Real level(const ParticleSet<Dim>& p, Real dx) {
-    Real top = -1e300;
-    for (const auto& x : p.x) top = std::max(top, x[1]);
-    Real s = 0;
-    int n = 0;
-    for (const auto& x : p.x)
-      if (x[1] > top - 0.5 * dx) s += x[1], ++n;
-    return s / n + 0.5 * dx;
-  }
+  /// Level of the free water over the whole strip (reservoir.hpp).
+  static Real level(const ParticleSet<Dim>& p, Real dx) { return free_surface_level(p, -1e300, 1e300, dx); }
 
   /// Geostatic start: hydrostatic pore water under the free water's level (densities from the equation of state,
   /// times the porosity), effective stress sigma'_v = -gamma' d, sigma'_h = K0 sigma'_v, K0 = nu / (1 - nu).
@@ -163,13 +158,7 @@ class Consolidation final : public Case {
     const Real n = S.seepage.porosity;
     const Real gamma_b = (S.rho0 - (1.0 - n) * rho_w) * g;  // buoyant unit weight of the mixture's skeleton
     const Real K0 = nu_ / (1.0 - nu_);
-    auto& s = S.particles;
-    for (Index i = 0; i < s.size(); ++i) {
-      const Real sv = -gamma_b * (top_ - s.x[i][1]);
-      s.stress[i] = Tensor3::Zero();
-      s.stress[i].diagonal() << K0 * sv, sv, K0 * sv;
-      s.pressure[i] = -s.stress[i].trace() / 3.0;
-    }
+    set_k0_stress(S.particles, top_, gamma_b, K0);
   }
 
   /// Excess pore pressure of each soil particle: its interpolated pore pressure less the hydrostatic pressure under
@@ -278,22 +267,23 @@ class Consolidation final : public Case {
   }
 
   void evaluate_level(Level& L) const {
-    const Real u0 = ref_.B() * q_;
+    const Real u0 = ref_.B() * q_, z0 = 0.5 * L.dx;
     bool first = true;
-    for (const auto& smp : L.series) {
+    for (auto& smp : L.series) {  // the reference once per output time (the CSV reuses it)
+      smp.u_base_ref = ref_.pressure(L.z_base, smp.t);
+      smp.settlement_ref = ref_.settlement_at(z0, smp.t);
       if (smp.t < start_ - 1e-12) continue;
-      const Real u_ref = ref_.pressure(L.z_base, smp.t);
-      if (first) L.u_start = smp.u_base, L.u_start_ref = u_ref, first = false;
-      const Real eu = std::abs(smp.u_base - u_ref) / u0;
+      if (first) L.u_start = smp.u_base, L.u_start_ref = smp.u_base_ref, first = false;
+      const Real eu = std::abs(smp.u_base - smp.u_base_ref) / u0;
       if (eu > L.max_u_error) L.max_u_error = eu, L.t_u_error = smp.t;
-      const Real z0 = 0.5 * L.dx;
-      const Real eU = std::abs(degree(smp.settlement, z0) - degree(ref_.settlement_at(z0, smp.t), z0));
+      const Real eU = std::abs(degree(smp.settlement, z0) - degree(smp.settlement_ref, z0));
       if (eU > L.max_U_error) L.max_U_error = eU, L.t_U_error = smp.t;
     }
-    for (const auto& c : L.isochrones) {
+    for (auto& c : L.isochrones) {
       Real sum = 0;
       for (std::size_t r = 0; r < c.z.size(); ++r) {
-        const Real e = (c.u[r] - ref_.pressure(c.z[r], c.t)) / u0;
+        c.u_ref.push_back(ref_.pressure(c.z[r], c.t));
+        const Real e = (c.u[r] - c.u_ref[r]) / u0;
         sum += e * e;
       }
       L.isochrone_rms.push_back(std::sqrt(sum / static_cast<Real>(c.z.size())));
@@ -308,20 +298,19 @@ class Consolidation final : public Case {
                "start = {} s\n",
                L.dx, H_, q_, ramp_, ref_.c_v(), ref_.B(), ref_.m_v, start_)
         << "t_s,T,load_Pa,level_m,u_base_Pa,u_base_ref_Pa,settlement_m,settlement_ref_m,U_sph,U_ref,U_step\n";
+    const Real z0 = 0.5 * L.dx;
     for (const auto& smp : L.series) {
-      const Real z0 = 0.5 * L.dx;
-      const Real T = ref_.time_factor(smp.t), s_ref = ref_.settlement_at(z0, smp.t);
+      const Real T = ref_.time_factor(smp.t);
       csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", smp.t, T, smp.load, smp.level, smp.u_base,
-                         ref_.pressure(L.z_base, smp.t), smp.settlement, s_ref, degree(smp.settlement, z0),
-                         degree(s_ref, z0), analytic::terzaghi_degree(T));
+                         smp.u_base_ref, smp.settlement, smp.settlement_ref, degree(smp.settlement, z0),
+                         degree(smp.settlement_ref, z0), analytic::terzaghi_degree(T));
     }
     std::ofstream iso(ctx.out_dir / fmt::format("isochrones_{}.csv", k));
     iso << fmt::format("# consolidation isochrones, dx = {} m, H = {} m, u0 = B q = {} Pa\n", L.dx, H_, u0)
         << "T,t_s,z_m,z_over_H,u_over_u0,u_ref_over_u0\n";
     for (const auto& c : L.isochrones)
       for (std::size_t r = 0; r < c.z.size(); ++r)
-        iso << fmt::format("{},{},{},{},{},{}\n", c.T, c.t, c.z[r], c.z[r] / H_, c.u[r] / u0,
-                           ref_.pressure(c.z[r], c.t) / u0);
+        iso << fmt::format("{},{},{},{},{},{}\n", c.T, c.t, c.z[r], c.z[r] / H_, c.u[r] / u0, c.u_ref[r] / u0);
   }
 
   std::optional<io::Config> config_;

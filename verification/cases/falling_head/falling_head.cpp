@@ -148,20 +148,8 @@ class FallingHead final : public Case {
   }
 
  private:
-  /// Level of the free surface over x in [x0, x1]: the mean height of the top particle row plus dx/2.
-  Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const {
-    Real top = -1e300;
-    for (Index i = 0; i < p.size(); ++i)
-      if (p.x[i][0] > x0 && p.x[i][0] < x1) top = std::max(top, p.x[i][1]);
-    Real s = 0;
-    int n = 0;
-    for (Index i = 0; i < p.size(); ++i)
-      if (p.x[i][0] > x0 && p.x[i][0] < x1 && p.x[i][1] > top - 0.5 * dx_) {
-        s += p.x[i][1];
-        ++n;
-      }
-    return s / n + 0.5 * dx_;
-  }
+  /// Level of the free surface over x in (x0, x1) (reservoir.hpp).
+  Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const { return free_surface_level(p, x0, x1, dx_); }
 
   /// The steady Darcy flow of the initial head: q0 = k i0 down the standpipe (pore velocity q0 / n in the
   /// sample), up the tail pipe at q0 W_s / W_t, and in the chamber of height H below the plate the
@@ -205,13 +193,7 @@ class FallingHead final : public Case {
     const Real gamma_eff = (S.rho0 - (1.0 - n) * rho_w) * g + i0 * rho_w * g;  // gamma' + i gamma_w
     const auto& dp = std::get<DruckerPrager>(S.material).params();
     const Real K0 = dp.nu / (1.0 - dp.nu);
-    auto& s = S.particles;
-    for (Index i = 0; i < s.size(); ++i) {
-      const Real sv = -gamma_eff * (y1 - s.x[i][1]);
-      s.stress[i] = Tensor3::Zero();
-      s.stress[i].diagonal() << K0 * sv, sv, K0 * sv;
-      s.pressure[i] = -s.stress[i].trace() / 3.0;
-    }
+    set_k0_stress(S.particles, y1, gamma_eff, K0);
   }
 
   Sample measure(const Simulation<Dim>& sim) const {
