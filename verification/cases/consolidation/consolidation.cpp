@@ -66,8 +66,12 @@ class Consolidation final : public Case {
     iso_T_ = chk.reals("isochrones", io::Bounds::positive());
     end_ = tier.real("end", io::Bounds::positive());
     if (!(end_ > start_)) tier.fail("end", fmt::format("= {} s must exceed check.start = {} s", end_, start_));
-    for (const Real dx : tier.reals("levels", io::Bounds::positive())) levels_.push_back({dx});
-    if (levels_.empty()) tier.fail("levels", "at least one dx is required");
+    levels_.push_back({tier.real("dx", io::Bounds::positive())});
+    for (const Real dx : tier.reals("refinement", io::Bounds::positive())) {
+      if (!(dx < levels_.front().dx))
+        tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", dx, levels_.front().dx));
+      levels_.push_back({dx});
+    }
 
     auto scene = io::build_scene<Dim>(config, levels_.front().dx);
     const auto& sim = *scene.sim;
