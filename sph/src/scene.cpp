@@ -123,6 +123,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     set.rho0 = rho0;
     set.damping = sc.real("damping", Bounds::non_negative());
     if (sc.has("fixed")) set.fixed = sc.boolean("fixed");
+    set.corrected_gradient = sc.choice_or("velocity_gradient", {"plain", "corrected"}, "plain") == "corrected";
     if (sc.has("seepage")) {
       const auto pc = sc.table("seepage");
       set.seepage =

@@ -851,62 +851,75 @@ void Simulation<Dim>::soil_rates() {
           if (F.fixed) continue;
           auto& p = F.particles;
           const bool xsph = F.xsph > 0.0;
-          for_each_particle(p.size(), [&](Index i) {
-            Real drho = 0.0;
-            Mat<Dim> L = Mat<Dim>::Zero();  // L_ab = dv_a / dx_b
-            Vec<Dim> dvx = Vec<Dim>::Zero();
-            const Vec<Dim>& vi = p.v[i];
-            for (std::size_t s = 0; s < soils_.size(); ++s) {
-              const auto& q = soils_[s].particles;
-              const Real* V = soil_volume_[s].data();
-              const auto& nl = ss_[a][s];
-              for_each_neighbor(nl, i, [&](Index j) {
-                const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
-                const Real r = xij.norm();
-                const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
-                const Vec<Dim> vij = vi - q.v[j];
-                drho += q.mass[j] * vij.dot(gradW);
-                // noalias: the outer product goes straight into L. Assuming aliasing, Eigen builds it in a
-                // temporary on the stack, stored as two 16-byte halves and read back as one 32-byte load: a
-                // failed store forward on every pair (measured: a tenth of the soil step).
-                L.noalias() -= V[j] * vij * gradW.transpose();
-                if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
-              });
-            }
-            for (std::size_t b = 0; b < boundaries_.size(); ++b) {
-              const auto& B = boundaries_[b];
-              const auto& w = B.particles;
-              const auto& nl = sb_[a][b];
-              for_each_neighbor(nl, i, [&](Index j) {
-                const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
-                const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
-                const Real Vw = w.mass[j] / w.rho[j];
-                drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
-                // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
-                L.noalias() -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
-              });
-            }
-            p.drhodt[i] = drho;
-            p.vxsph[i] = F.xsph * dvx;
-            const Tensor3 Lf = embed<Dim>(L);
-            const Tensor3 strain_rate = 0.5 * (Lf + Lf.transpose());
-            const Tensor3 spin = 0.5 * (Lf - Lf.transpose());
-            DpState st;  // this step's plastic increments only (the accumulator is the particle field below)
-            p.stress[i] = std::visit(
-                [&](const auto& m) {
-                  if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DruckerPrager>)
-                    return m.update(p.stress[i], strain_rate, spin, dt, st);
-                  else {
-                    ElasticState es;
-                    return m.update(p.stress[i], strain_rate, spin, dt, es);
-                  }
-                },
-                F.material);
-            // The particle field is the persistent accumulator (checkpointed, so a restart continues it
-            // bit-identically).
-            p.plastic_strain[i] += st.plastic_shear_strain;
-            p.pressure[i] = mean_pressure(p.stress[i]);
-          });
+          // The kernel-gradient correction as a compile-time switch, so that the plain loop carries none of it.
+          auto rates = [&](auto corrected_gradient) {
+            constexpr bool corrected = decltype(corrected_gradient)::value;
+            for_each_particle(p.size(), [&](Index i) {
+              Real drho = 0.0;
+              Mat<Dim> L = Mat<Dim>::Zero();  // L_ab = dv_a / dx_b
+              Mat<Dim> M = Mat<Dim>::Zero();  // the correction's sum_j V_j (x_j - x_i) (x) grad W_ij
+              Vec<Dim> dvx = Vec<Dim>::Zero();
+              const Vec<Dim>& vi = p.v[i];
+              for (std::size_t s = 0; s < soils_.size(); ++s) {
+                const auto& q = soils_[s].particles;
+                const Real* V = soil_volume_[s].data();
+                const auto& nl = ss_[a][s];
+                for_each_neighbor(nl, i, [&](Index j) {
+                  const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
+                  const Real r = xij.norm();
+                  const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
+                  const Vec<Dim> vij = vi - q.v[j];
+                  drho += q.mass[j] * vij.dot(gradW);
+                  // noalias: the outer product goes straight into L. Assuming aliasing, Eigen builds it in a
+                  // temporary on the stack, stored as two 16-byte halves and read back as one 32-byte load: a
+                  // failed store forward on every pair (measured: a tenth of the soil step).
+                  L.noalias() -= V[j] * vij * gradW.transpose();
+                  if constexpr (corrected) M.noalias() -= V[j] * xij * gradW.transpose();
+                  if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
+                });
+              }
+              for (std::size_t b = 0; b < boundaries_.size(); ++b) {
+                const auto& B = boundaries_[b];
+                const auto& w = B.particles;
+                const auto& nl = sb_[a][b];
+                for_each_neighbor(nl, i, [&](Index j) {
+                  const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
+                  const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
+                  const Real Vw = w.mass[j] / w.rho[j];
+                  drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
+                  // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
+                  L.noalias() -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
+                  if constexpr (corrected) M.noalias() -= Vw * xij * gradW.transpose();
+                });
+              }
+              if constexpr (corrected)
+                if (M.determinant() >= 0.1) L = (L * M.inverse()).eval();
+              p.drhodt[i] = drho;
+              p.vxsph[i] = F.xsph * dvx;
+              const Tensor3 Lf = embed<Dim>(L);
+              const Tensor3 strain_rate = 0.5 * (Lf + Lf.transpose());
+              const Tensor3 spin = 0.5 * (Lf - Lf.transpose());
+              DpState st;  // this step's plastic increments only (the accumulator is the particle field below)
+              p.stress[i] = std::visit(
+                  [&](const auto& m) {
+                    if constexpr (std::is_same_v<std::decay_t<decltype(m)>, DruckerPrager>)
+                      return m.update(p.stress[i], strain_rate, spin, dt, st);
+                    else {
+                      ElasticState es;
+                      return m.update(p.stress[i], strain_rate, spin, dt, es);
+                    }
+                  },
+                  F.material);
+              // The particle field is the persistent accumulator (checkpointed, so a restart continues it
+              // bit-identically).
+              p.plastic_strain[i] += st.plastic_shear_strain;
+              p.pressure[i] = mean_pressure(p.stress[i]);
+            });
+          };
+          if (F.corrected_gradient)
+            rates(std::true_type{});
+          else
+            rates(std::false_type{});
         }
       },
       kernel_);

@@ -478,6 +478,54 @@ TEST(SoilSimulation, ExternalAccelerationIsAddedToTheLoadedParticles) {
   EXPECT_THROW(loaded->step(), std::logic_error);
 }
 
+// A free elastic block, periodic in x, its surfaces at y = 0 and 0.2 m, compressed by the linear velocity field
+// v = (0, -rate (y - 0.1)): the kernel-gradient-corrected velocity gradient (`velocity_gradient = "corrected"`) is
+// exact for a linear field, also in the rows whose support the surfaces cut, where the plain sum sees about half.
+std::string free_block(const std::string& gradient) {
+  std::string text = kShear;
+  text = text.substr(0, text.find("[[boundary]]"));
+  const auto m = text.find("model = ");
+  text = text.substr(0, m) + "model = \"linear_elastic\"\nE = 15.0e6\nnu = 0.3\n" +
+         text.substr(text.find("[[soil.block]]"));
+  auto swap = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+  swap("initial_stress = [-10.0e3, -10.0e3, -10.0e3]", "initial_stress = [0.0, 0.0, 0.0]");
+  swap("alpha = 1.0\nbeta = 1.0", "alpha = 0.0\nbeta = 0.0");  // no viscous force to bend the field in the step
+  if (!gradient.empty()) swap("damping = 0.0", "damping = 0.0\nvelocity_gradient = \"" + gradient + "\"");
+  return text;
+}
+
+TEST(SoilSimulation, CorrectedVelocityGradientIsExactAtAFreeSurface) {
+  const double rate = 1.0, E = 15.0e6, nu = 0.3;
+  const double E_oed = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  auto ratio = [&](const std::string& gradient, double& interior, double& surface) {
+    auto sim = make(free_block(gradient), 0.02);
+    auto& p = sim->soils()[0].particles;
+    for (Index i = 0; i < p.size(); ++i) p.v[i] = sph::Vec<2>(0.0, -rate * (p.x[i][1] - 0.1));
+    sim->step();
+    // sigma_yy = E_oed L_yy dt for this one step (no viscosity; the stress the predictor builds bends the
+    // velocity field by far less than the tolerances below).
+    interior = 0.0, surface = 2.0;
+    int top = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      const double r = p.stress[i](1, 1) / (-E_oed * rate * sim->time());
+      if (p.x[i][1] > 0.18)
+        surface = std::min(surface, r), ++top;  // the top row, centres at 0.19 m
+      else if (p.x[i][1] > 0.06 && p.x[i][1] < 0.14)
+        interior = std::max(interior, std::abs(r - 1.0));
+    }
+    EXPECT_EQ(top, 10);
+  };
+  double interior = 0, surface = 0;
+  ratio("corrected", interior, surface);
+  // Measured: corrected 1e-16 inside and 1.000000 in the top row; plain 0.0092 inside and 0.495 in the top row.
+  EXPECT_LT(interior, 1e-6);
+  EXPECT_NEAR(surface, 1.0, 1e-6);
+  ratio("", interior, surface);  // the plain sum (the default)
+  EXPECT_LT(interior, 0.02);     // the lattice's partition of unity
+  EXPECT_LT(surface, 0.7) << "the plain sum should see about half the strain rate in the top row";
+  EXPECT_THROW(make(free_block("fancy"), 0.02), std::exception);
+}
+
 TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdentically) {
   const auto dir = std::filesystem::temp_directory_path() / "sph_test_soil_restart";
   std::filesystem::create_directories(dir);

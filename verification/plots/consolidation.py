@@ -1,6 +1,7 @@
 """Figures of consolidation: degree of consolidation against the time factor (SPH from the settlement, Terzaghi's
 step-load curve and the reference with the load ramp), the base's excess pore pressure against T, the isochrones
-u/u0 against depth at the checked time factors, and the settlement against time."""
+u/u0 against depth at the checked time factors, and the settlement against time; and each row's vertical strain at
+the end of the run against the reference's (consolidation_profile.png)."""
 import glob
 import os
 import sys
@@ -68,6 +69,24 @@ def main(out):
     ax_iso.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "consolidation.png"), dpi=110)
+    profiles = sorted(glob.glob(os.path.join(out, "profile_*.csv")))
+    if profiles:
+        fig, ax = plt.subplots(figsize=(5.5, 6))
+        for k, path in enumerate(profiles):
+            meta, c = read(path)
+            rows = range(len(c["z_m"]) - 1)  # the base row has no row below it
+            z = [c["z_m"][i] for i in rows]
+            ax.plot([c["strain"][i] for i in rows], z, styles[k % len(styles)], ms=3, mfc="none",
+                    label=f"SPH, dx = {meta['dx']:g} m")
+            ax.plot([c["strain_ref"][i] for i in rows], z, "-", color=f"C{k}", lw=1.0,
+                    label=f"reference, dx = {meta['dx']:g} m")
+        ax.invert_yaxis()
+        ax.set_xlabel("vertical strain between a row and the next below")
+        ax.set_ylabel("depth z [m]")
+        ax.set_title(f"strain profile at the end (t = {meta['t']:g} s)")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "consolidation_profile.png"), dpi=110)
 
 
 if __name__ == "__main__":

@@ -36,6 +36,11 @@ struct Isochrone {
   std::vector<Real> u_ref{};  ///< the reference at those depths (set by evaluate_level)
 };
 
+struct RowState {
+  Real settlement = 0, sigma_yy = 0;  ///< mean downward displacement [m] and sigma_yy [Pa] of the row's particles
+  Real strain = 0, strain_ref = 0;    ///< vertical strain between this row and the next below, and the reference's
+};
+
 struct Level {
   Real dx = 0;
   std::vector<Sample> series{};
@@ -47,6 +52,8 @@ struct Level {
   Real max_u_error = 0, t_u_error = 0, max_U_error = 0, t_U_error = 0;
   Real u_start = 0, u_start_ref = 0;  ///< base pressure at t = start
   std::vector<Real> isochrone_rms{};
+  std::vector<RowState> profile{};  ///< each row at the end of the run (top first)
+  Real strain_spread = 0;           ///< max |strain_r / mean - 1| over the top ten rows at the end
 };
 
 class Consolidation final : public Case {
@@ -138,6 +145,10 @@ class Consolidation final : public Case {
                                    L.isochrones[j].z.size()));
       checks.info(fmt::format("u_base / u0 at t = {} s, {}", start_, tag), L.u_start / u0, "-",
                   fmt::format("reference {:.4f} (the base has barely drained by then)", L.u_start_ref / u0));
+      checks.info(fmt::format("max |strain / strain_ref - 1| of the top ten rows at t = {} s, {}", end_, tag),
+                  L.strain_spread, "-",
+                  "each row's vertical strain (its settlement less the next row's, over dx) against the reference's "
+                  "between the same depths; profile_*.csv has every row");
       checks.info(fmt::format("relative change of the water mass, {}", tag), L.mass_error, "-",
                   fmt::format("{} water particles; their masses are constant and none can leave (validate_state stops "
                               "a run that loses one), so this is a record, not a check",
@@ -179,6 +190,33 @@ class Consolidation final : public Case {
     return u;
   }
 
+  /// How a surface traction is shared among the soil's rows, as the SPH divergence sees it: the force that a
+  /// layer of ghost particles above the surface, continuing the lattice and carrying the load's stress
+  /// sigma_yy = -q, would exert on each row through the momentum equation's pair sum,
+  /// F_r = -2 q dx^2 sum_ghosts dx^2 dW/dy (per particle of row r), normalised so that the shares sum to 1 (the load
+  /// per column is q dx exactly). With these forces a uniform stress sigma_yy = -q is an equilibrium of the
+  /// discrete equations; loading the top row alone leaves row 0 with 6.6 % of q too much and row 1 with 5.7 % too
+  /// little (cubic spline, h = 1.2 dx), which drives a row-to-row zig-zag of the strain.
+  static std::vector<Real> traction_shares(const Kernel<Dim>& kernel, Real dx, int rows) {
+    const Real R = support_radius(kernel);
+    const int reach = static_cast<int>(std::ceil(R / dx)) + 1;
+    std::vector<Real> share(static_cast<std::size_t>(rows), 0.0);
+    Real total = 0;
+    for (int r = 0; r < rows; ++r) {
+      Real f = 0;
+      for (int g = 0; g <= reach; ++g)           // ghost rows at heights (g + 1/2) dx above the surface
+        for (int m = -reach; m <= reach; ++m) {  // their columns, offset m dx
+          const Vec<Dim> xig(-m * dx, -(r + 0.5) * dx - (g + 0.5) * dx);
+          const Real d = xig.norm();
+          f += std::visit([&](const auto& k) { return k.gradW(xig, d)[1]; }, kernel);
+        }
+      share[static_cast<std::size_t>(r)] = -2.0 * dx * dx * f;  // per unit q dx: negative = downward
+      total += share[static_cast<std::size_t>(r)];
+    }
+    for (auto& v : share) v /= total;
+    return share;
+  }
+
   void run_one(Level& L, const RunContext& ctx, std::size_t k) {
     auto scene = io::build_scene<Dim>(*config_, L.dx);
     auto& sim = *scene.sim;
@@ -205,10 +243,13 @@ class Consolidation final : public Case {
     }
     L.z_base = (rows - 0.5) * L.dx;
     S.external_acceleration.assign(static_cast<std::size_t>(s.size()), Vec<Dim>::Zero());
+    const auto share = traction_shares(sim.kernel(), L.dx, rows);
     auto apply_load = [&](Real t) {
       const Real q = ref_.load(t);
-      for (const Index i : top_row)
-        S.external_acceleration[static_cast<std::size_t>(i)] = Vec<Dim>(0.0, -q * L.dx / s.mass[i]);
+      for (Index i = 0; i < s.size(); ++i) {
+        const auto r = static_cast<std::size_t>(row[static_cast<std::size_t>(i)]);
+        S.external_acceleration[static_cast<std::size_t>(i)] = Vec<Dim>(0.0, -q * L.dx * share[r] / s.mass[i]);
+      }
     };
     std::vector<Real> iso_t;
     for (const Real T : iso_T_) iso_t.push_back(T * H_ * H_ / ref_.c_v());
@@ -255,6 +296,21 @@ class Consolidation final : public Case {
                    fmt::format("dx = {} m: t = {:.3f} / {} s, {:.0f} steps/s, ETA {:.0f} s", L.dx, pi.time, pi.end_time,
                                pi.steps_per_second, pi.eta_seconds));
     });
+    // The final profile: each row's mean settlement and sigma_yy, and the strain between it and the row below.
+    L.profile.assign(static_cast<std::size_t>(rows), RowState{});
+    std::vector<int> count(static_cast<std::size_t>(rows), 0);
+    for (Index i = 0; i < s.size(); ++i) {
+      auto& rs = L.profile[static_cast<std::size_t>(row[static_cast<std::size_t>(i)])];
+      rs.settlement += x0[i][1] - s.x[i][1];
+      rs.sigma_yy += s.stress[i](1, 1);
+      ++count[static_cast<std::size_t>(row[static_cast<std::size_t>(i)])];
+    }
+    for (std::size_t r = 0; r < L.profile.size(); ++r) {
+      L.profile[r].settlement /= count[r];
+      L.profile[r].sigma_yy /= count[r];
+    }
+    for (std::size_t r = 0; r + 1 < L.profile.size(); ++r)
+      L.profile[r].strain = (L.profile[r].settlement - L.profile[r + 1].settlement) / L.dx;
     Real m1 = 0;
     for (const Real m : w.mass) m1 += m;
     L.mass_error = std::abs(m1 / m0 - 1.0);
@@ -292,6 +348,14 @@ class Consolidation final : public Case {
       }
       L.isochrone_rms.push_back(std::sqrt(sum / static_cast<Real>(c.z.size())));
     }
+    // The rows' strains at the end against the reference's between the same depths.
+    const Real t_end = L.series.empty() ? 0.0 : L.series.back().t;
+    for (std::size_t r = 0; r + 1 < L.profile.size(); ++r) {
+      const Real z = (static_cast<Real>(r) + 0.5) * L.dx;
+      L.profile[r].strain_ref = (ref_.settlement_at(z, t_end) - ref_.settlement_at(z + L.dx, t_end)) / L.dx;
+      if (r < 10)
+        L.strain_spread = std::max(L.strain_spread, std::abs(L.profile[r].strain / L.profile[r].strain_ref - 1));
+    }
   }
 
   void write(const Level& L, const RunContext& ctx, std::size_t k) const {
@@ -309,6 +373,13 @@ class Consolidation final : public Case {
                          smp.u_base_ref, smp.settlement, smp.settlement_ref, degree(smp.settlement, z0),
                          degree(smp.settlement_ref, z0), analytic::terzaghi_degree(T));
     }
+    std::ofstream prof(ctx.out_dir / fmt::format("profile_{}.csv", k));
+    prof << fmt::format("# consolidation profile at the end of the run, t = {} s, dx = {} m\n",
+                        L.series.empty() ? 0.0 : L.series.back().t, L.dx)
+         << "z_m,settlement_m,strain,strain_ref,sigma_yy_Pa\n";
+    for (std::size_t r = 0; r < L.profile.size(); ++r)
+      prof << fmt::format("{},{},{},{},{}\n", (static_cast<Real>(r) + 0.5) * L.dx, L.profile[r].settlement,
+                          L.profile[r].strain, L.profile[r].strain_ref, L.profile[r].sigma_yy);
     std::ofstream iso(ctx.out_dir / fmt::format("isochrones_{}.csv", k));
     iso << fmt::format("# consolidation isochrones, dx = {} m, H = {} m, u0 = B q = {} Pa\n", L.dx, H_, u0)
         << "T,t_s,z_m,z_over_H,u_over_u0,u_ref_over_u0\n";

@@ -14,7 +14,9 @@
 ///              hydrostatic_level (optional: initial density in hydrostatic balance below this level)
 ///     [[fluid.block]] box = [x0, y0, x1, y1]
 ///   [[soil]]   name, rho0, alpha, beta, xsph, damping (1/s, 0 for dynamics),
-///              initial_stress = [sxx, syy, szz] (Pa, tension positive), fixed = false (optional: skeleton held)
+///              initial_stress = [sxx, syy, szz] (Pa, tension positive), fixed = false (optional: skeleton held),
+///              velocity_gradient = "plain"|"corrected" (optional: Bonet-Lok kernel-gradient correction of the
+///              strain rate, exact for a linear field at free surfaces; SoilSet::corrected_gradient)
 ///     [soil.material] model = "drucker_prager"|"linear_elastic", E, nu, phi, c, psi, fit (see material_point.hpp)
 ///     [soil.artificial_stress] epsilon = 0.3, n = 4 (optional; Gray et al. 2001, physics/artificial_stress.hpp)
 ///     [soil.seepage] porosity = 0.4, permeability = 0.01 (m/s), drag = "explicit"|"semi_implicit" (optional;

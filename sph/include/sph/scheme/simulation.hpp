@@ -97,6 +97,12 @@ struct SoilSet {
   /// Velocity damping dv/dt -= damping v [1/s], for quasi-static settling (dynamic relaxation, e.g. the
   /// geostatic stress state before a load is applied). Zero for dynamic runs.
   Real damping = 0.0;
+  /// The strain rate from the kernel-gradient-corrected velocity gradient (Bonet & Lok 1999, Eq. 43):
+  /// L_i = [sum_j V_j (v_j - v_i) (x) grad W_ij] M_i^-1 with M_i = sum_j V_j (x_j - x_i) (x) grad W_ij (the soil and
+  /// wall neighbours), exact for a linear velocity field also where the support is cut by a free surface, where the
+  /// plain sum sees about half the normal strain rate. A particle with det M_i < 0.1 (a lattice corner has 0.25;
+  /// fewer neighbours, e.g. a detached particle) keeps the plain sum. The momentum equation is unchanged.
+  bool corrected_gradient = false;
   /// A skeleton held in place (velocity zero, stress and density frozen): the steady-seepage checks with a
   /// rigid skeleton. The forces on it are still evaluated (and the drag it takes is in `drag`).
   bool fixed = false;
