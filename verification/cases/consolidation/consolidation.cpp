@@ -6,6 +6,7 @@
 #include "consolidation.hpp"
 #include "cases.hpp"
 #include "reservoir.hpp"
+#include "surface_load.hpp"
 
 #include <sph/io/scene.hpp>
 #include <sph/scheme/driver.hpp>
@@ -190,33 +191,6 @@ class Consolidation final : public Case {
     return u;
   }
 
-  /// How a surface traction is shared among the soil's rows, as the SPH divergence sees it: the force that a
-  /// layer of ghost particles above the surface, continuing the lattice and carrying the load's stress
-  /// sigma_yy = -q, would exert on each row through the momentum equation's pair sum,
-  /// F_r = -2 q dx^2 sum_ghosts dx^2 dW/dy (per particle of row r), normalised so that the shares sum to 1 (the load
-  /// per column is q dx exactly). With these forces a uniform stress sigma_yy = -q is an equilibrium of the
-  /// discrete equations; loading the top row alone leaves row 0 with 6.6 % of q too much and row 1 with 5.7 % too
-  /// little (cubic spline, h = 1.2 dx), which drives a row-to-row zig-zag of the strain.
-  static std::vector<Real> traction_shares(const Kernel<Dim>& kernel, Real dx, int rows) {
-    const Real R = support_radius(kernel);
-    const int reach = static_cast<int>(std::ceil(R / dx)) + 1;
-    std::vector<Real> share(static_cast<std::size_t>(rows), 0.0);
-    Real total = 0;
-    for (int r = 0; r < rows; ++r) {
-      Real f = 0;
-      for (int g = 0; g <= reach; ++g)           // ghost rows at heights (g + 1/2) dx above the surface
-        for (int m = -reach; m <= reach; ++m) {  // their columns, offset m dx
-          const Vec<Dim> xig(-m * dx, -(r + 0.5) * dx - (g + 0.5) * dx);
-          const Real d = xig.norm();
-          f += std::visit([&](const auto& k) { return k.gradW(xig, d)[1]; }, kernel);
-        }
-      share[static_cast<std::size_t>(r)] = -2.0 * dx * dx * f;  // per unit q dx: negative = downward
-      total += share[static_cast<std::size_t>(r)];
-    }
-    for (auto& v : share) v /= total;
-    return share;
-  }
-
   void run_one(Level& L, const RunContext& ctx, std::size_t k) {
     auto scene = io::build_scene<Dim>(*config_, L.dx);
     auto& sim = *scene.sim;
@@ -243,7 +217,7 @@ class Consolidation final : public Case {
     }
     L.z_base = (rows - 0.5) * L.dx;
     S.external_acceleration.assign(static_cast<std::size_t>(s.size()), Vec<Dim>::Zero());
-    const auto share = traction_shares(sim.kernel(), L.dx, rows);
+    const auto share = traction_shares<Dim>(sim.kernel(), L.dx, rows);
     auto apply_load = [&](Real t) {
       const Real q = ref_.load(t);
       for (Index i = 0; i < s.size(); ++i) {
