@@ -690,7 +690,7 @@ void Simulation<Dim>::porosity_from_soil() {
               });
             }
             const auto iu = static_cast<std::size_t>(i);
-            const Real theta = std::min(1.0, presence / Seepage::full_presence);
+            const Real theta = Seepage::presence_weight(presence);
             F.porosity[iu] = presence > 0.0 ? 1.0 - theta * solid / presence : 1.0;
             F.drag_scale[iu] = soil > 0.0 ? theta / soil : 0.0;
           });

@@ -2,10 +2,13 @@
 // through a fixed skeleton reproduces Darcy's law, pore water takes the soil's porosity (also beside a
 // wall), hydrostatic pore water puts no net force on the soil beyond buoyancy, and bad parameters are refused.
 #include <sph/io/scene.hpp>
+#include <sph/kernels/cubic_spline.hpp>
+#include <sph/physics/seepage.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -229,3 +232,36 @@ TEST(Seepage, BadParametersNameTheKey) {
 }
 
 }  // namespace
+
+// The presence weight theta(P) of the drag: 0 and 1 at the ends, antisymmetric about P = 1/2, and across the face of
+// a soil lattice its ramp resists the flow like a sharp face at the edge of the particles' volumes: the integral of
+// theta(P(y)) - H(-y) over y is ~0 (the soil's top row centred dx/2 below the face at y = 0). The earlier form
+// min(1, P / 0.9) added 0.117 dx per face; the test computes it too, so that it can tell the two apart.
+TEST(Seepage, PresenceRampResistsLikeASharpFace) {
+  using sph::Seepage;
+  EXPECT_EQ(Seepage::presence_weight(0.0), 0.0);
+  EXPECT_NEAR(Seepage::presence_weight(0.1), 0.0, 1e-15);
+  EXPECT_NEAR(Seepage::presence_weight(0.9), 1.0, 1e-15);
+  EXPECT_EQ(Seepage::presence_weight(1.02), 1.0);
+  for (const Real P : {0.15, 0.3, 0.5, 0.77})
+    EXPECT_NEAR(Seepage::presence_weight(1.0 - P), 1.0 - Seepage::presence_weight(P), 1e-15) << P;
+  const sph::CubicSpline<2> W(1.2);  // units of dx
+  auto presence = [&](Real x0, Real y) {
+    Real s = 0;
+    for (int r = 0; r < 6; ++r)
+      for (int m = -6; m <= 6; ++m) s += W.W(std::hypot(m - x0, y + r + 0.5));
+    return s;
+  };
+  for (const Real x0 : {0.0, 0.25, 0.5}) {  // the water particle's offset from a soil column
+    Real now = 0, before = 0;
+    const int n = 3000;
+    const Real lo = -3.5, hi = 3.0, dy = (hi - lo) / n;
+    for (int k = 0; k < n; ++k) {
+      const Real y = lo + (k + 0.5) * dy, P = presence(x0, y), H = y < 0.0 ? 1.0 : 0.0;
+      now += (Seepage::presence_weight(P) - H) * dy;
+      before += (std::min(1.0, P / Seepage::full_presence) - H) * dy;
+    }
+    EXPECT_LT(std::abs(now), 0.005) << "x0 = " << x0;  // measured -0.0015 to 0.0003 dx
+    EXPECT_NEAR(before, 0.117, 0.005) << "x0 = " << x0;
+  }
+}

@@ -17,13 +17,14 @@
 /// SPH form. A water particle a carries the apparent density rho_a (mass per mixture volume, n rho_w inside the
 /// soil) and its mixture volume V_a = m_a / rho_a. Its porosity comes from the soil around it as a presence
 /// theta_a and a Shepard-mean solid fraction,
-///   S_a = sum_s V_s W_as,   P_a = S_a + sum_w pi_w V_w W_aw,   theta_a = min(1, P_a / 0.9),
+///   S_a = sum_s V_s W_as,   P_a = S_a + sum_w pi_w V_w W_aw,   theta_a = clamp((P_a - 0.1) / 0.8, 0, 1),
 ///   n_a = 1 - theta_a (sum_s (1 - n_s) V_s W_as + sum_w phi_w V_w W_aw) / P_a,
 /// where wall particles mirror the soil next to them (phi_w, pi_w below), so the kernel is complete at walls.
 /// Inside the soil theta_a = 1 and n_a is exactly the soil's porosity wherever a water particle sits among the
 /// soil particles. (A plain interpolation 1 - sum (1 - n_s) V_s W_as ripples by a few 0.1 % as water moves
 /// through the skeleton's lattice; the equation of state turns that into pressure noise of rho c0^2 dn / n,
-/// kilopascals: measured, it swamped the Darcy flux.) theta_a falls to 0 across the soil's surface over ~2h.
+/// kilopascals: measured, it swamped the Darcy flux.) theta_a falls to 0 across the soil's surface over ~2h,
+/// antisymmetrically about the face (Seepage::presence_weight), so that the ramp resists the flow like a sharp face.
 ///   pressure       p_a = EOS(rho_a / n_a)                        (the true density rho_a / n_a)
 ///   pressure force -n_a / rho_a sum_b m_b (p_a + p_b)/rho_b grad W_ab   (= -grad p / rho_w inside the soil)
 ///   drag on a      -sum_s w_as (n_a g / k_s)(v_a - v_s),  w_as = theta_a V_s W_as / S_a
@@ -52,6 +53,7 @@
 /// mu <= 1, else for dt < 2 / ((n g / k)(mu - 1)). Low-permeability soils then run at the stress-limited step.
 #include <sph/core/types.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -65,6 +67,16 @@ struct Seepage {
   /// Soil presence (sum of V W over the soil and its wall mirror) at and above which a water particle counts as
   /// fully inside the soil: below the lattice sum (1 to within 1 %) with room for a disordered skeleton.
   static constexpr Real full_presence = 0.9;
+
+  /// theta(P): 0 up to P = 1 - full_presence, 1 from full_presence on, linear between. It is antisymmetric about
+  /// P = 1/2, theta(1 - P) = 1 - theta(P), and a symmetric kernel has P = 1/2 on the soil's face (where its
+  /// particles' volumes end) and P(face + d) = 1 - P(face - d), so the drag of the ramp integrates to that of a
+  /// sharp face there: sum over the ramp of theta dy = the distance to the face. (min(1, P / 0.9), an earlier form,
+  /// is not antisymmetric: it added 0.117 dx of soil resistance at each face, cubic spline, h = 1.2 dx, a lattice;
+  /// this form -0.002 to +0.0003 dx.)
+  static Real presence_weight(Real P) {
+    return std::clamp((P - (1.0 - full_presence)) / (2.0 * full_presence - 1.0), Real{0}, Real{1});
+  }
 
   bool enabled() const { return permeability > 0.0; }
 
