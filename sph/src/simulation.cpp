@@ -892,8 +892,14 @@ void Simulation<Dim>::soil_rates() {
                   if constexpr (corrected) M.noalias() -= Vw * xij * gradW.transpose();
                 });
               }
-              if constexpr (corrected)
-                if (M.determinant() >= 0.1) L = (L * M.inverse()).eval();
+              if constexpr (corrected) {
+                // The density follows the corrected strain rate too (drho/dt = -rho tr L), so that a row at a free
+                // surface compacts, and its porosity falls, as much as it strains.
+                if (std::pow(std::abs(M.determinant()), 1.0 / Dim) >= SoilSet<Dim>::min_correction_scale) {
+                  L = L * M.inverse();
+                  drho = -p.rho[i] * L.trace();
+                }
+              }
               p.drhodt[i] = drho;
               p.vxsph[i] = F.xsph * dvx;
               const Tensor3 Lf = embed<Dim>(L);

@@ -231,8 +231,6 @@ TEST(Seepage, BadParametersNameTheKey) {
       testing::ThrowsMessage<sph::io::CaseFileError>(HasSubstr("drag")));
 }
 
-}  // namespace
-
 // The presence weight theta(P) of the drag: 0 and 1 at the ends, antisymmetric about P = 1/2, and across the face of
 // a soil lattice its ramp resists the flow like a sharp face at the edge of the particles' volumes: the integral of
 // theta(P(y)) - H(-y) over y is ~0 (the soil's top row centred dx/2 below the face at y = 0). The earlier form
@@ -261,7 +259,9 @@ TEST(Seepage, PresenceRampResistsLikeASharpFace) {
       now += (Seepage::presence_weight(P) - H) * dy;
       before += (std::min(1.0, P / Seepage::full_presence) - H) * dy;
     }
-    EXPECT_LT(std::abs(now), 0.005) << "x0 = " << x0;  // measured -0.0015 to 0.0003 dx
+    EXPECT_LT(std::abs(now), 0.005) << "x0 = " << x0;  // measured within 0.002 dx
     EXPECT_NEAR(before, 0.117, 0.005) << "x0 = " << x0;
   }
 }
+
+}  // namespace

@@ -496,33 +496,52 @@ std::string free_block(const std::string& gradient) {
 
 TEST(SoilSimulation, CorrectedVelocityGradientIsExactAtAFreeSurface) {
   const double rate = 1.0, E = 15.0e6, nu = 0.3;
-  const double E_oed = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
-  auto ratio = [&](const std::string& gradient, double& interior, double& surface) {
+  const double G = E / (2.0 * (1.0 + nu)), E_oed = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  // One step from rest in the stress with the velocity field v(x): the ratio of the stress component (a, b) to the
+  // exact one, `modulus` x rate x dt, worst over the interior rows and least over the top row (no viscosity; the
+  // stress the predictor builds bends the velocity field by far less than the tolerances below).
+  struct Ratios {
+    double interior = 0.0, surface = 2.0, density = 2.0;
+  };
+  auto ratios = [&](const std::string& gradient, bool shear) {
     auto sim = make(free_block(gradient), 0.02);
     auto& p = sim->soils()[0].particles;
-    for (Index i = 0; i < p.size(); ++i) p.v[i] = sph::Vec<2>(0.0, -rate * (p.x[i][1] - 0.1));
+    const auto rho0 = p.rho;
+    for (Index i = 0; i < p.size(); ++i)
+      p.v[i] = shear ? sph::Vec<2>(rate * (p.x[i][1] - 0.1), 0.0) : sph::Vec<2>(0.0, -rate * (p.x[i][1] - 0.1));
     sim->step();
-    // sigma_yy = E_oed L_yy dt for this one step (no viscosity; the stress the predictor builds bends the
-    // velocity field by far less than the tolerances below).
-    interior = 0.0, surface = 2.0;
+    const double dt = sim->time();
+    Ratios out;
     int top = 0;
     for (Index i = 0; i < p.size(); ++i) {
-      const double r = p.stress[i](1, 1) / (-E_oed * rate * sim->time());
-      if (p.x[i][1] > 0.18)
-        surface = std::min(surface, r), ++top;  // the top row, centres at 0.19 m
-      else if (p.x[i][1] > 0.06 && p.x[i][1] < 0.14)
-        interior = std::max(interior, std::abs(r - 1.0));
+      // Compression: sigma_yy = -E_oed rate dt; shear: sigma_xy = G rate dt (strain rate rate / 2).
+      const double r = shear ? p.stress[i](0, 1) / (G * rate * dt) : p.stress[i](1, 1) / (-E_oed * rate * dt);
+      if (p.x[i][1] > 0.18) {  // the top row, centres at 0.19 m
+        out.surface = std::min(out.surface, r), ++top;
+        // Compression: the density rises by rho rate dt (drho/dt = -rho div v).
+        if (!shear)
+          out.density = std::min(out.density, (p.rho[i] / rho0[static_cast<std::size_t>(i)] - 1.0) / (rate * dt));
+      } else if (p.x[i][1] > 0.06 && p.x[i][1] < 0.14) {
+        out.interior = std::max(out.interior, std::abs(r - 1.0));
+      }
     }
     EXPECT_EQ(top, 10);
+    return out;
   };
-  double interior = 0, surface = 0;
-  ratio("corrected", interior, surface);
   // Measured: corrected 1e-16 inside and 1.000000 in the top row; plain 0.0092 inside and 0.495 in the top row.
-  EXPECT_LT(interior, 1e-6);
-  EXPECT_NEAR(surface, 1.0, 1e-6);
-  ratio("", interior, surface);  // the plain sum (the default)
-  EXPECT_LT(interior, 0.02);     // the lattice's partition of unity
-  EXPECT_LT(surface, 0.7) << "the plain sum should see about half the strain rate in the top row";
+  for (const bool shear : {false, true}) {
+    const auto c = ratios("corrected", shear);
+    EXPECT_LT(c.interior, 1e-6) << "shear " << shear;
+    // Shear tells the order of the product: M^-1 L instead of L M^-1 would give half the shear rate here.
+    EXPECT_NEAR(c.surface, 1.0, 1e-6) << "shear " << shear;
+    const auto plain = ratios("", shear);                  // the plain sum (the default)
+    EXPECT_LT(plain.interior, 0.02) << "shear " << shear;  // the lattice's partition of unity
+    EXPECT_LT(plain.surface, 0.7) << "the plain sum should see about half the strain rate in the top row";
+    if (!shear) {
+      EXPECT_NEAR(c.density, 1.0, 1e-3);  // the density follows the corrected strain rate
+      EXPECT_LT(plain.density, 0.7);
+    }
+  }
   EXPECT_THROW(make(free_block("fancy"), 0.02), std::exception);
 }
 

@@ -15,8 +15,10 @@ namespace sph::verify {
 /// of row r through the momentum equation's pair sum,
 ///   F_r = -2 q dx^2 sum_ghosts dx^2 dW/dn (x_r - x_g),
 /// normalised so that the fractions sum to 1 (the load per column is q dx exactly; the lattice sum alone gives
-/// 0.991 for the cubic spline at h = 1.2 dx). With these forces a uniform sigma_nn = -q is an equilibrium of the
-/// discrete equations. Cubic spline, h = 1.2 dx: 0.942 on the top row, 0.058 on the next, 0 below (2h < 2.5 dx).
+/// 0.991 for the cubic spline at h = 1.2 dx, the same sum with which the lattice passes a uniform stress across a
+/// row). With these forces a uniform sigma_nn = -q / 0.991 is an equilibrium of the discrete equations, spread over
+/// the rows as the continuing stress would be (loading the top row alone is not). Cubic spline, h = 1.2 dx: 0.942 on
+/// the top row, 0.058 on the next, 0 below (row r's nearest ghost is (r + 1) dx away, beyond 2h from row 2 on).
 /// Laterally periodic or infinite lattice, so the fractions depend on the row only.
 template <int Dim>
 std::vector<Real> traction_shares(const Kernel<Dim>& kernel, Real dx, int rows) {

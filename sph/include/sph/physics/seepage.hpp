@@ -73,7 +73,7 @@ struct Seepage {
   /// particles' volumes end) and P(face + d) = 1 - P(face - d), so the drag of the ramp integrates to that of a
   /// sharp face there: sum over the ramp of theta dy = the distance to the face. (min(1, P / 0.9), an earlier form,
   /// is not antisymmetric: it added 0.117 dx of soil resistance at each face, cubic spline, h = 1.2 dx, a lattice;
-  /// this form -0.002 to +0.0003 dx.)
+  /// this form within 0.002 dx.)
   static Real presence_weight(Real P) {
     return std::clamp((P - (1.0 - full_presence)) / (2.0 * full_presence - 1.0), Real{0}, Real{1});
   }

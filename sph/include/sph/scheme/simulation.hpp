@@ -100,9 +100,12 @@ struct SoilSet {
   /// The strain rate from the kernel-gradient-corrected velocity gradient (Bonet & Lok 1999, Eq. 43):
   /// L_i = [sum_j V_j (v_j - v_i) (x) grad W_ij] M_i^-1 with M_i = sum_j V_j (x_j - x_i) (x) grad W_ij (the soil and
   /// wall neighbours), exact for a linear velocity field also where the support is cut by a free surface, where the
-  /// plain sum sees about half the normal strain rate. A particle with det M_i < 0.1 (a lattice corner has 0.25;
-  /// fewer neighbours, e.g. a detached particle) keeps the plain sum. The momentum equation is unchanged.
+  /// plain sum sees about half the normal strain rate; the density rate is then -rho tr L. A particle with
+  /// |det M_i|^(1/Dim) < min_correction_scale keeps the plain sums (a lattice's face, edge and corner give 0.5^(1/Dim),
+  /// 0.5^(2/Dim) and 0.5; fewer neighbours, e.g. a detached particle, less): the switch is abrupt there. The
+  /// momentum equation is unchanged.
   bool corrected_gradient = false;
+  static constexpr Real min_correction_scale = 0.3;
   /// A skeleton held in place (velocity zero, stress and density frozen): the steady-seepage checks with a
   /// rigid skeleton. The forces on it are still evaluated (and the drag it takes is in `drag`).
   bool fixed = false;
