@@ -895,7 +895,8 @@ void Simulation<Dim>::soil_rates() {
               if constexpr (corrected) {
                 // The density follows the corrected strain rate too (drho/dt = -rho tr L), so that a row at a free
                 // surface compacts, and its porosity falls, as much as it strains.
-                if (std::pow(std::abs(M.determinant()), 1.0 / Dim) >= SoilSet<Dim>::min_correction_scale) {
+                // |det M|^(1/Dim) >= min_correction_scale, without the root.
+                if (std::abs(M.determinant()) >= std::pow(SoilSet<Dim>::min_correction_scale, Dim)) {
                   L = L * M.inverse();
                   drho = -p.rho[i] * L.trace();
                 }

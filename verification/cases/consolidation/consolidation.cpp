@@ -39,6 +39,7 @@ struct Isochrone {
 
 struct RowState {
   Real settlement = 0, sigma_yy = 0;  ///< mean downward displacement [m] and sigma_yy [Pa] of the row's particles
+  Real settlement_ref = 0;            ///< the reference's settlement at the row's depth [m]
   Real strain = 0, strain_ref = 0;    ///< vertical strain between this row and the next below, and the reference's
 };
 
@@ -54,7 +55,7 @@ struct Level {
   Real u_start = 0, u_start_ref = 0;  ///< base pressure at t = start
   std::vector<Real> isochrone_rms{};
   std::vector<RowState> profile{};  ///< each row at the end of the run (top first)
-  Real strain_spread = 0;           ///< max |strain_r / mean - 1| over the top ten rows at the end
+  Real strain_spread = 0;           ///< max |strain_r / strain_ref_r - 1| over the top ten rows at the end
 };
 
 class Consolidation final : public Case {
@@ -324,9 +325,10 @@ class Consolidation final : public Case {
     }
     // The rows' strains at the end against the reference's between the same depths.
     const Real t_end = L.series.empty() ? 0.0 : L.series.back().t;
+    for (std::size_t r = 0; r < L.profile.size(); ++r)  // one nested quadrature per row
+      L.profile[r].settlement_ref = ref_.settlement_at((static_cast<Real>(r) + 0.5) * L.dx, t_end);
     for (std::size_t r = 0; r + 1 < L.profile.size(); ++r) {
-      const Real z = (static_cast<Real>(r) + 0.5) * L.dx;
-      L.profile[r].strain_ref = (ref_.settlement_at(z, t_end) - ref_.settlement_at(z + L.dx, t_end)) / L.dx;
+      L.profile[r].strain_ref = (L.profile[r].settlement_ref - L.profile[r + 1].settlement_ref) / L.dx;
       if (r < 10)
         L.strain_spread = std::max(L.strain_spread, std::abs(L.profile[r].strain / L.profile[r].strain_ref - 1));
     }
