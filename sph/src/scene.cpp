@@ -164,6 +164,7 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
     set.beta = fc.real("beta", Bounds::non_negative());
     set.xsph = fc.real("xsph", Bounds::closed(0.0, 1.0));
     set.delta = fc.real_or("delta", 0.0, Bounds::closed(0.0, 1.0));
+    if (fc.has("viscosity_correction")) set.viscosity_correction = fc.boolean("viscosity_correction");
     if (rho_wall == 0.0) rho_wall = wp.rho0;
     const bool hydro = fc.has("hydrostatic_level");
     const Real level = hydro ? fc.real("hydrostatic_level") : 0.0;

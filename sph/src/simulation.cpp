@@ -409,6 +409,36 @@ template <int Dim, class K>
 }  // namespace
 
 template <int Dim>
+void Simulation<Dim>::fluid_viscous_scale() {
+  const Real eta2 = 0.01 * h_ * h_;
+  std::visit(
+      [&](const auto& W) {
+        for (std::size_t a = 0; a < fluids_.size(); ++a) {
+          auto& F = fluids_[a];
+          if (!F.viscosity_correction || !(F.water.nu() > 0.0)) {
+            F.viscous_scale.clear();
+            continue;
+          }
+          const auto& p = F.particles;
+          F.viscous_scale.resize(static_cast<std::size_t>(p.size()));
+          for_each_particle(p.size(), [&](Index i) {
+            Real c = 0.0;
+            auto add = [&](const ParticleSet<Dim>& q, const NeighborList& nl) {
+              for_each_neighbor(nl, i, [&](Index j) {
+                const Real r2 = domain_.displacement(p.x[i], q.x[j]).squaredNorm();
+                c -= q.mass[j] / q.rho[j] * W.dWdr_over_r(std::sqrt(r2)) * r2 * r2 / (r2 + eta2);
+              });
+            };
+            for (std::size_t s = 0; s < fluids_.size(); ++s) add(fluids_[s].particles, ff_[a][s]);
+            for (std::size_t b = 0; b < boundaries_.size(); ++b) add(boundaries_[b].particles, fb_[a][b]);
+            F.viscous_scale[static_cast<std::size_t>(i)] = std::max(c / Dim, Real{0.5});
+          });
+        }
+      },
+      kernel_);
+}
+
+template <int Dim>
 void Simulation<Dim>::fluid_forces() {
   const Real h2 = h_ * h_;
   std::visit(
@@ -430,6 +460,16 @@ void Simulation<Dim>::fluid_forces() {
               const Real mu_sum = mu_i + S.water.nu() * S.water.rho0();
               const Real c_mean = 0.5 * (F.water.c0() + S.water.c0());
               const auto& nl = ff_[a][s];
+              if (!F.viscous_scale.empty() && !S.viscous_scale.empty()) {  // renormalised viscosity (FluidSet)
+                const Real ci = F.viscous_scale[static_cast<std::size_t>(i)];
+                for_each_neighbor(nl, i, [&](Index j) {
+                  const Vec<Dim> vij = vi - q.v[j];
+                  const Real mu = mu_sum * 2.0 / (ci + S.viscous_scale[static_cast<std::size_t>(j)]);
+                  acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
+                                          p.pressure[i], q.pressure[j], vij, vij, mu, c_mean, av, h2, ni);
+                });
+                continue;
+              }
               for_each_neighbor(nl, i, [&](Index j) {
                 const Vec<Dim> vij = vi - q.v[j];
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
@@ -440,10 +480,12 @@ void Simulation<Dim>::fluid_forces() {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = fb_[a][b];
+              const Real mu_wall =
+                  2.0 * mu_i / (F.viscous_scale.empty() ? 1.0 : F.viscous_scale[static_cast<std::size_t>(i)]);
               for_each_neighbor(nl, i, [&](Index j) {
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                         p.pressure[i], w.pressure[j], normal_part<Dim>(vi - B.velocity, w.normal[j]),
-                                        vi - w.vbc[j], 2.0 * mu_i, F.water.c0(), av, h2, ni);
+                                        vi - w.vbc[j], mu_wall, F.water.c0(), av, h2, ni);
               });
             }
             if (coupled_) {  // Darcy drag, w_as = (theta_a / S_a) V_s W_as (physics/seepage.hpp)
@@ -558,11 +600,13 @@ void Simulation<Dim>::boundary_forces() {
               const auto& nl = bf_[b][s];
               for_each_neighbor(nl, j, [&](Index i) {
                 const Real ni = F.porosity_of(i);
+                const Real mu_wall =
+                    2.0 * mu_i / (F.viscous_scale.empty() ? 1.0 : F.viscous_scale[static_cast<std::size_t>(i)]);
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                                  p.pressure[i], w.pressure[j],
                                                  normal_part<Dim>(p.v[i] - B.velocity, w.normal[j]), p.v[i] - w.vbc[j],
-                                                 2.0 * mu_i, F.water.c0(), av, h2, ni);
+                                                 mu_wall, F.water.c0(), av, h2, ni);
               });
             }
             for (std::size_t s = 0; s < soils_.size(); ++s) {
@@ -999,6 +1043,7 @@ void Simulation<Dim>::step() {
   fluid_pressure();
   boundary_from_fluid();
   if (coupled_) soil_pore_pressure();
+  fluid_viscous_scale();
   fluid_forces();
   soil_forces();
   boundary_forces();

@@ -10,6 +10,7 @@ std::unique_ptr<Case> make_kernel_consistency();
 std::unique_ptr<Case> make_approximation_convergence();
 std::unique_ptr<Case> make_hydrostatic_column();
 std::unique_ptr<Case> make_dam_break();
+std::unique_ptr<Case> make_channel_flow();
 std::unique_ptr<Case> make_simple_shear();
 std::unique_ptr<Case> make_geostatic_column();
 std::unique_ptr<Case> make_column_collapse();

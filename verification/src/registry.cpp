@@ -18,6 +18,10 @@ const std::vector<CaseInfo>& registered_cases() {
        make_hydrostatic_column},
       {"dam_break", "Collapse of a water column on a dry bed: surge front against Martin & Moyce (1952)",
        make_dam_break},
+      {"channel_flow",
+       "Start-up of Poiseuille and Couette flow between no-slip plates: velocity profiles against the series "
+       "solutions, three resolutions",
+       make_channel_flow},
       {"simple_shear",
        "Drucker-Prager layer in simple shear (paper 5.1): G, yield plateau k_c + 3 alpha p0, D-P constants by "
        "regression",

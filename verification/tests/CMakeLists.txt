@@ -9,7 +9,7 @@ gtest_discover_tests(verification_unit_tests PROPERTIES LABELS unit DISCOVERY_TI
 # checks pass is the job of `make verify` / `make verify-quick`, whose exit status says so. Keep this list equal to
 # the registry (verification/src/registry.cpp); a test in verification_unit_tests checks that it is.
 # One thread each: CTest runs two of them at once on a 2-core machine.
-set(SPH_QUICK_CASES kernel_consistency approximation_convergence hydrostatic_column dam_break simple_shear geostatic_column column_collapse bearing_capacity_clay bearing_capacity_sand falling_head consolidation sheet_pile_seepage)
+set(SPH_QUICK_CASES kernel_consistency approximation_convergence hydrostatic_column dam_break channel_flow simple_shear geostatic_column column_collapse bearing_capacity_clay bearing_capacity_sand falling_head consolidation sheet_pile_seepage)
 foreach(case_name ${SPH_QUICK_CASES})
   add_test(NAME verify_quick_${case_name}
            COMMAND sph_cli verify --tier quick --case ${case_name} --threads 1 --runs-only

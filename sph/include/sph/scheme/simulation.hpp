@@ -72,7 +72,14 @@ struct FluidSet {
   Real beta = 0.0;   ///< artificial viscosity beta
   Real xsph = 0.0;   ///< XSPH epsilon in [0, 1]
   Real delta = 0.0;  ///< density diffusion coefficient (delta-SPH, physics/density_diffusion.hpp); 0 = off
+  /// Renormalise the laminar viscosity's Laplacian by its own lattice sum (`viscous_scale` below); off by default.
+  bool viscosity_correction = false;
   // Scratch of the current step (not state; refilled every step):
+  /// With `viscosity_correction`: c_a = -(1/d) sum_b V_b F_ab r_ab^4 / (r_ab^2 + 0.01 h^2) over the water and the
+  /// walls, F = (dW/dr)/r, clamped to >= 1/2. The Morris operator of a quadratic velocity field is c_a times its
+  /// Laplacian (c = 1 in the continuum; 0.98 on a square lattice at h/dx = 1.2, cubic spline), so each pair's
+  /// viscous term is divided by (c_a + c_b)/2 (by c_a against a wall): still antisymmetric, momentum conserved.
+  std::vector<Real> viscous_scale{};
   std::vector<Real> porosity{};    ///< n_a at each particle, 1 outside any coupled soil (physics/seepage.hpp)
   std::vector<Real> drag_scale{};  ///< theta_a / S_a: the drag weight of a soil neighbour is drag_scale V_s W
   std::vector<Vec<Dim>> drag{};    ///< acceleration from the soil's drag [m/s^2]
@@ -199,6 +206,9 @@ class Simulation {
   const Kernel<Dim>& kernel() const { return kernel_; }
   Real h() const { return h_; }
   const Vec<Dim>& gravity() const { return gravity_; }
+  /// Replace the body force per unit mass (a case that runs one scene under different loads); the time-step
+  /// limits read it at every step.
+  void set_gravity(const Vec<Dim>& g) { gravity_ = g; }
 
   std::vector<FluidSet<Dim>>& fluids() { return fluids_; }
   const std::vector<FluidSet<Dim>>& fluids() const { return fluids_; }
@@ -222,6 +232,7 @@ class Simulation {
 
  private:
   void boundary_from_fluid();
+  void fluid_viscous_scale();
   void fluid_forces();
   void boundary_forces();
   void fluid_continuity();
