@@ -88,10 +88,15 @@ TimeStepLimit Simulation<Dim>::stable_dt() const {
             fmt::format(
                 "{} * h / (c0 + max|v|) with h = {} m, c0 = {} m/s of '{}', max|v| = {} m/s (all fluid and soil sets)",
                 fac.cfl, h_, c0, f.particles.name(), vmax));
-    if (f.water.nu() > 0.0)
-      tighten(lim, fac.viscous * h_ * h_ / f.water.nu(), "viscous",
-              fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({})", fac.viscous, h_, f.water.nu(),
-                          f.particles.name()));
+    if (f.water.nu() > 0.0) {
+      // A renormalised viscosity acts as nu / c: the smallest c of the last step (none before the first step).
+      const Real c_min =
+          f.viscous_scale.empty() ? 1.0 : *std::min_element(f.viscous_scale.begin(), f.viscous_scale.end());
+      const Real nu = f.water.nu() / c_min;
+      tighten(lim, fac.viscous * h_ * h_ / nu, "viscous",
+              fmt::format("{} * h^2 / nu with h = {} m, nu = {} m^2/s ({}{})", fac.viscous, h_, nu, f.particles.name(),
+                          c_min < 1.0 ? fmt::format(", renormalised by c = {:.4g}", c_min) : ""));
+    }
   }
   for (const auto& f : soils_) {
     if (f.fixed) continue;  // a held skeleton's stress is frozen: no wave crosses it

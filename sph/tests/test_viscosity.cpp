@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -110,6 +111,67 @@ TEST(Viscosity, RenormalisedLaplacianMatchesTheShearWave) {
   EXPECT_LT(corrected.worst_relative, 0.01);
   EXPECT_NEAR(corrected.mean_ratio, plain.mean_ratio / corrected.scale, 1e-9);  // the same sum, scaled
   EXPECT_LT(corrected.momentum, 1e-12);  // (c_a + c_b) / 2 keeps every pair antisymmetric
+}
+
+// A channel periodic along x between two no-slip walls (three layers each), the water sheared by a moving top wall:
+// with the correction every viscous pair, also against a wall, acts equally and oppositely, so the momentum the water
+// gains is what the walls record (their forces are minus the pairs' forces on the water).
+TEST(Viscosity, RenormalisedLaplacianKeepsTheWallForcesBalanced) {
+  for (const bool corrected : {false, true}) {
+    std::string text = scene(corrected);
+    auto replace = [&](const std::string& a, const std::string& b) {
+      const auto k = text.find(a);
+      ASSERT_NE(k, std::string::npos) << a;
+      text.replace(k, a.size(), b);
+    };
+    replace("periodic = [true, true]", "periodic = [true, false]");
+    replace("lo = [0.0, 0.0]", "lo = [0.0, -0.01]");
+    replace("hi = [0.04, 0.04]", "hi = [0.04, 0.05]");
+    text += R"(
+[[boundary]]
+name = "bottom"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = true
+[[boundary.wall]]
+box = [0.0, 0.0, 0.04, 0.0]
+pad = [0, 3, 0, 0]
+normal = [0.0, 1.0]
+[[boundary]]
+name = "top"
+condition = "no_slip"
+velocity = [0.01, 0.0]
+record_force = true
+[[boundary.wall]]
+box = [0.0, 0.04, 0.04, 0.04]
+pad = [0, 0, 0, 3]
+normal = [0.0, -1.0]
+)";
+    auto config = sph::io::Config::parse(text, "channel.toml");
+    auto built = sph::io::build_scene<2>(config, 0.001);
+    config.check_all_used();
+    auto& sim = *built.sim;
+    auto& p = sim.fluids().front().particles;
+    for (Index i = 0; i < p.size(); ++i)
+      p.v[i] = sph::Vec<2>(0.01 * p.x[i][1] / 0.04 + 1e-3 * std::sin(157.0 * p.x[i][1]), 0.0);
+    sim.initialise();
+    sim.step();
+    sph::Vec<2> water = sph::Vec<2>::Zero(), walls = sph::Vec<2>::Zero();
+    Real scale = 0.0;
+    for (Index i = 0; i < p.size(); ++i) {
+      water += p.mass[i] * p.dvdt[i];
+      scale += p.mass[i] * p.dvdt[i].norm();
+    }
+    for (const auto& b : sim.boundaries()) walls += b.force;
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LT((water + walls).norm(), 1e-12 * scale) << "corrected " << corrected;
+    if (corrected) {  // the walls complete every kernel: c is the lattice value next to them too
+      const auto& c = sim.fluids().front().viscous_scale;
+      const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
+      EXPECT_NEAR(*lo, *hi, 1e-9);
+      EXPECT_GT(*lo, 0.97);
+    }
+  }
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ Real poiseuille_startup(const Channel& c, Real F, Real y, Real t) {
   for (int k = 1; k < max_terms; k += 2) {
     const Real term = amp / (static_cast<Real>(k) * k * k) * std::exp(-a * k * k);
     u -= term * std::sin(k * M_PI * y / L);
-    if (term < 1e-17 * std::abs(amp)) break;
+    if (std::abs(term) <= 1e-17 * std::abs(amp)) break;
   }
   return u;
 }
@@ -38,7 +38,7 @@ Real couette_startup(const Channel& c, Real U, Real y, Real t) {
   for (int n = 1; n < max_terms; ++n) {
     const Real term = 2.0 * U / (n * M_PI) * std::exp(-a * n * n);
     u += (n % 2 == 0 ? term : -term) * std::sin(n * M_PI * y / L);
-    if (term < 1e-17 * std::abs(U)) break;
+    if (std::abs(term) <= 1e-17 * std::abs(U)) break;
   }
   return u;
 }

@@ -20,9 +20,12 @@ def read(path):
                 head = line[1:].strip()
                 continue
             rows.append(line)
+    dx = float(head.split("dx =")[1].split()[0])
+    # Group the particles by lattice layer (index of y / dx), then average each layer's y, u and u_ref.
     by_t = defaultdict(lambda: defaultdict(list))
     for r in csv.DictReader(rows):
-        by_t[float(r["t_s"])][round(float(r["y_m"]), 12)].append((float(r["u_m_per_s"]), float(r["u_ref_m_per_s"])))
+        y = float(r["y_m"])
+        by_t[float(r["t_s"])][round(y / dx - 0.5)].append((y, float(r["u_m_per_s"]), float(r["u_ref_m_per_s"])))
     return head, by_t
 
 
@@ -35,9 +38,10 @@ def main(out):
     for ax, (flow, title) in zip(axes[0], present):
         head, by_t = read(os.path.join(out, f"profile_{flow}.csv"))
         for k, t in enumerate(sorted(by_t)):
-            ys = sorted(by_t[t])
-            u = [sum(a for a, _ in by_t[t][y]) / len(by_t[t][y]) for y in ys]
-            ur = [sum(b for _, b in by_t[t][y]) / len(by_t[t][y]) for y in ys]
+            layers = [by_t[t][j] for j in sorted(by_t[t])]
+            ys = [sum(p[0] for p in layer) / len(layer) for layer in layers]
+            u = [sum(p[1] for p in layer) / len(layer) for layer in layers]
+            ur = [sum(p[2] for p in layer) / len(layer) for layer in layers]
             colour = f"C{k}"
             ax.plot([x * 1e5 for x in ur], [y * 1e3 for y in ys], "-", color=colour, lw=1)
             ax.plot([x * 1e5 for x in u], [y * 1e3 for y in ys], "o", color=colour, ms=3, mfc="none",

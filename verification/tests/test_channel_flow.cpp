@@ -61,3 +61,19 @@ TEST(ChannelFlow, RejectsPointsOutsideTheChannel) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ChannelFlow, LinearInTheDrive) {
+  // u is linear in F and in U: a reversed drive reverses the flow (the series must not stop early on the sign).
+  for (const Real t : {0.0225, 0.2}) {
+    for (const Real y : {2e-4, 6e-4}) {
+      EXPECT_DOUBLE_EQ(an::poiseuille_startup(channel, -F, y, t), -an::poiseuille_startup(channel, F, y, t));
+      EXPECT_DOUBLE_EQ(an::couette_startup(channel, -U, y, t), -an::couette_startup(channel, U, y, t));
+      EXPECT_NEAR(an::poiseuille_startup(channel, 2 * F, y, t), 2 * an::poiseuille_startup(channel, F, y, t), 1e-20);
+    }
+  }
+  EXPECT_EQ(an::couette_startup(channel, 0.0, 5e-4, 0.1), 0.0);
+}
+
+}  // namespace

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 namespace sph::verify {
@@ -31,7 +32,13 @@ struct Level {
   std::vector<Real> l2{};  ///< relative L2 error of u at each comparison time
   std::vector<Real> t{};   ///< the time each was taken at (within one step of the nominal time)
   Real max_cross = 0.0;    ///< largest |v_y| over all particles and times, over the reference's largest speed
-  Real worst() const { return l2.empty() ? 0.0 : *std::max_element(l2.begin(), l2.end()); }
+  /// The largest error over the times; NaN if any is NaN, infinite if none was taken (so that either fails).
+  Real worst() const {
+    Real w = l2.empty() ? std::numeric_limits<Real>::infinity() : 0.0;
+    for (const Real e : l2)
+      w = std::isnan(e) || std::isnan(w) ? std::numeric_limits<Real>::quiet_NaN() : std::max(w, e);
+    return w;
+  }
 };
 
 struct Run {
@@ -69,7 +76,22 @@ class ChannelFlow final : public Case {
     if (sim.fluids().size() != 1 || !sim.soils().empty())
       config.fail("fluid", "channel_flow needs exactly one [[fluid]] and no soil");
     if (!(sim.fluids().front().water.nu() > 0.0)) config.fail("fluid", "channel_flow needs a viscosity nu > 0");
-    if (!sim.domain().periodic[0]) config.fail("domain", "channel_flow needs periodic = [true, false]");
+    if (!sim.domain().periodic[0] || sim.domain().periodic[1])
+      config.fail("domain", "channel_flow needs periodic = [true, false]");
+    if (!(sim.gravity()[0] > 0.0 && sim.gravity()[1] == 0.0))
+      config.fail("gravity", fmt::format("channel_flow needs gravity = [F, 0] with F > 0 (the Poiseuille run's body "
+                                         "force), got [{}, {}]",
+                                         sim.gravity()[0], sim.gravity()[1]));
+    // Every level's lattice must tile the channel and the period: the coarsest spacing is 4 dx.
+    auto whole = [](Real length, Real step) {
+      const Real n = std::round(length / step);
+      return n >= 1.0 && std::abs(n * step - length) <= 1e-9 * length;
+    };
+    const Real period = sim.domain().hi[0] - sim.domain().lo[0];
+    if (!whole(width_, 4.0 * dx) || !whole(period, 4.0 * dx))
+      tier.fail("dx", fmt::format("4 dx = {} m (the coarsest level) must divide the channel width {} m and the "
+                                  "period {} m",
+                                  4.0 * dx, width_, period));
     if (!(times_.back() <= scene.output.end_time + 1e-12))
       chk.fail("times",
                fmt::format("the last time {} s lies beyond [time] end = {} s", times_.back(), scene.output.end_time));
@@ -82,7 +104,20 @@ class ChannelFlow final : public Case {
     if (std::abs(ylo - 0.5 * dx) > 1e-9 * width_ || std::abs(yhi - (width_ - 0.5 * dx)) > 1e-9 * width_)
       chk.fail("width", fmt::format("the fluid block spans y = {} ... {} m, not the channel 0 ... {} m", ylo - 0.5 * dx,
                                     yhi + 0.5 * dx, width_));
-    if (moving_index(sim) < 0) chk.fail("moving_wall", fmt::format("no [[boundary]] named '{}'", moving_wall_));
+    const int moving = moving_index(sim);
+    if (moving < 0) chk.fail("moving_wall", fmt::format("no [[boundary]] named '{}'", moving_wall_));
+    for (const auto& b : sim.boundaries()) {
+      if (b.velocity.squaredNorm() != 0.0)
+        config.fail("boundary", fmt::format("'{}' has a velocity: both plates start at rest (the Couette run moves "
+                                            "'{}')",
+                                            b.particles.name(), moving_wall_));
+      const bool above =
+          std::all_of(b.particles.x.begin(), b.particles.x.end(), [&](const Vec<Dim>& x) { return x[1] > width_; });
+      if (&b == &sim.boundaries()[static_cast<std::size_t>(moving)] && !above)
+        chk.fail("moving_wall", fmt::format("'{}' must be the plate above the channel (y > {} m): the series moves the "
+                                            "plate at y = L",
+                                            moving_wall_, width_));
+    }
   }
 
   void run(const RunContext& ctx) override {

@@ -11,6 +11,8 @@
 ///   [output]   snapshot_every = 0.05, checkpoint_every = 0.5, series_every = 0.005
 ///   [[fluid]]  name, rho0, c0, eos = "tait"|"linear", nu, alpha, beta, xsph,
 ///              delta (optional, 0: density diffusion, physics/density_diffusion.hpp),
+///              viscosity_correction (optional, false: the laminar term's Laplacian renormalised by its lattice
+///              sum, FluidSet in scheme/simulation.hpp),
 ///              hydrostatic_level (optional: initial density in hydrostatic balance below this level)
 ///     [[fluid.block]] box = [x0, y0, x1, y1]
 ///   [[soil]]   name, rho0, alpha, beta, xsph, damping (1/s, 0 for dynamics),
