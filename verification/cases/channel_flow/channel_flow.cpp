@@ -61,11 +61,11 @@ class ChannelFlow final : public Case {
         std::adjacent_find(times_.begin(), times_.end()) != times_.end())
       chk.fail("times", "must be strictly increasing");
     tolerance_ = chk.real("tolerance", io::Bounds::positive());
-    compare_plain_ = chk.boolean("compare_plain");
     for (const auto& r : chk.tables("run"))
       runs_.push_back({r.choice("flow", {"poiseuille", "couette"}) == "poiseuille" ? Flow::poiseuille : Flow::couette});
     if (runs_.empty()) chk.fail("run", "at least one [[check.run]] with flow = \"poiseuille\" or \"couette\"");
     const Real dx = tier.real("dx", io::Bounds::positive());
+    compare_plain_ = tier.boolean("compare_plain");
     for (auto& r : runs_) {
       r.levels = {{4.0 * dx}, {2.0 * dx}, {dx}};  // refinement ratio 2
       if (compare_plain_) r.plain = Level{dx};

@@ -50,19 +50,23 @@ struct Domain {
 
   /// x_i - x_j, wrapped to the nearest periodic image along periodic axes.
   ///
-  /// Every pair loop calls this, so it is forced inline: left to itself, g++ 12 made it an out-of-line call
-  /// in the soil's force loop, and the call's clobbered registers made the loop reload its state from the
-  /// stack on every pair. The periodic wrap stays out of line: a case with a periodic axis (simple shear) pays that
-  /// call on every pair, which no benchmark measures.
+  /// Every pair loop calls this, so it is forced inline, the periodic wrap included: left to itself, g++ 12 made it
+  /// an out-of-line call in the soil's force loop, and the call's clobbered registers made the loop reload its state
+  /// from the stack on every pair. (The wrap was an out-of-line call until it was measured on a periodic case:
+  /// inline, the quick channel_flow ran in 58-62 s instead of 69 s, bit-identical.)
   [[gnu::always_inline]] Vec<Dim> displacement(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
     Vec<Dim> d = xi - xj;
     if (any_periodic()) [[unlikely]]
-      nearest_image(d);
+      for (int a = 0; a < Dim; ++a)
+        if (periodic[a]) {
+          const Real L = hi[a] - lo[a];
+          d[a] -= L * std::nearbyint(d[a] / L);
+        }
     return d;
   }
 
-  /// Wraps a displacement to the nearest periodic image along periodic axes.
-  [[gnu::noinline]] void nearest_image(Vec<Dim>& d) const {
+  /// Wraps a displacement to the nearest periodic image along periodic axes (as `displacement` does inline).
+  void nearest_image(Vec<Dim>& d) const {
     for (int a = 0; a < Dim; ++a) {
       if (periodic[a]) {
         const Real L = hi[a] - lo[a];
