@@ -24,6 +24,10 @@ constexpr int Dim = 2;
 struct Sample {
   Real t = 0, level_up = 0, level_tail = 0, q = 0, porosity = 0;
   Real i_interior = 0;  ///< -dH/dy between two slabs 0.05 m inside the sample's faces (H = p / (rho_w g) + y)
+  /// The least-squares line H(y) through the sample's interior water particles (0.05 m inside both faces),
+  /// evaluated at the top and bottom faces: the head budget level_up - H_top (taken by the top face), H_top - H_bot
+  /// (the interior's Darcy loss over L), H_bot - level_tail (the bottom face, the plate and the chamber).
+  Real H_top = 0, H_bot = 0;
 };
 
 struct Run {
@@ -31,7 +35,9 @@ struct Run {
   std::vector<Sample> series{};
   Real max_k_error = 0.0, mean_k = 0.0;  ///< over output times after the start-up
   Real max_k_interior_error = 0.0;       ///< the same with the interior gradient (diagnostic)
-  std::vector<Real> is{}, qs{};          ///< (i, q) at those output times, for the q-i line
+  /// Head budget, means over the output times after the start-up, as fractions of h (they add up to 1).
+  Real share_top = 0.0, share_interior = 0.0, share_bottom = 0.0;
+  std::vector<Real> is{}, qs{};  ///< (i, q) at those output times, for the q-i line
   Real q_max = 0.0;
   Real decay = 0.0, drop = 0.0;                   ///< fitted d ln h / dt, and 1 - h_end / h_0
   Real mass_error = 0.0;                          ///< relative change of the water mass
@@ -140,6 +146,14 @@ class FallingHead final : public Case {
                   fmt::format("diagnostic: i_interior from the pore pressure {} m inside the sample's faces (at one "
                               "instant, not averaged), leaving out the head taken by the porosity ramps there",
                               interior_inset));
+      checks.info(fmt::format("share of h taken by the top face, {}", tag), r.share_top, "-",
+                  fmt::format("head budget, mean over t >= {} s: standpipe level minus the interior's H(y) line at "
+                              "the face (H = p / (rho_w g) + y, line fitted {} m inside both faces)",
+                              skip_, interior_inset));
+      checks.info(fmt::format("share of h taken by the sample's interior (the line over L), {}", tag), r.share_interior,
+                  "-", "the interior line's drop between the two faces; Darcy's q = k i needs 1");
+      checks.info(fmt::format("share of h taken by the bottom face, the plate and the chamber, {}", tag),
+                  r.share_bottom, "-", "the interior line at the bottom face minus the tail level");
       checks.info(fmt::format("tail rise / standpipe fall x W_t/W_s, {}", tag), r.volume_balance, "-",
                   "1 if the water's volume is conserved (levels from the top particle row; resolution ~1 mm)");
       checks.info(fmt::format("settlement of the sample's top, {}", tag), r.settlement, "m",
@@ -203,7 +217,27 @@ class FallingHead final : public Case {
     out.level_up = level(sim.fluids()[0].particles, sample_[0], sample_[2]);
     out.level_tail = level(sim.fluids()[0].particles, tail_[0], tail_[1]);
     out.i_interior = interior_gradient(sim);
+    std::tie(out.H_top, out.H_bot) = interior_line(sim);
     return out;
+  }
+
+  /// The least-squares line through (y, H) of the water particles in the sample's interior (away from the side
+  /// walls and `interior_inset` inside both faces), evaluated at the top and the bottom face.
+  std::pair<Real, Real> interior_line(const Simulation<Dim>& sim) const {
+    const auto& w = sim.fluids()[0].particles;
+    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = 2.0 * sim.h();
+    std::vector<Real> ys, Hs;
+    for (Index i = 0; i < w.size(); ++i) {
+      const Vec<Dim>& x = w.x[i];
+      if (x[0] > sample_[0] + margin && x[0] < sample_[2] - margin && x[1] > sample_[1] + interior_inset &&
+          x[1] < sample_[3] - interior_inset) {
+        ys.push_back(x[1]);
+        Hs.push_back(w.pressure[i] / rho_g + x[1]);
+      }
+    }
+    if (ys.size() < 2) return {std::nan(""), std::nan("")};
+    const Line line = fit_line(ys, Hs);
+    return {line.intercept + line.slope * sample_[3], line.intercept + line.slope * sample_[1]};
   }
 
   /// Inside the sample, away from the porosity ramps at its faces: the total head's mean fall per unit length
@@ -311,6 +345,9 @@ class FallingHead final : public Case {
     for (const auto& smp : r.series) {
       if (smp.t < skip_ - 1e-12) continue;
       const Real h = smp.level_up - smp.level_tail, i = h / L_;
+      r.share_top += (smp.level_up - smp.H_top) / h;
+      r.share_interior += (smp.H_top - smp.H_bot) / h;
+      r.share_bottom += (smp.H_bot - smp.level_tail) / h;
       is.push_back(i);
       qs.push_back(smp.q);
       ts.push_back(smp.t);
@@ -322,6 +359,9 @@ class FallingHead final : public Case {
       r.q_max = std::max(r.q_max, std::abs(smp.q));
     }
     r.mean_k = sum_k / static_cast<Real>(is.size());
+    r.share_top /= static_cast<Real>(is.size());
+    r.share_interior /= static_cast<Real>(is.size());
+    r.share_bottom /= static_cast<Real>(is.size());
     r.decay = fit_line(ts, lnh).slope;
     const auto& a = r.series.front();
     const auto& b = r.series.back();
@@ -333,11 +373,12 @@ class FallingHead final : public Case {
     std::ofstream csv(ctx.out_dir / fmt::format("series_{}.csv", k));
     csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k,
                        r.h0, dx_, L_, Ws_, Wt_)
-        << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity,i_interior\n";
+        << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity,i_interior,H_top_face_m,"
+           "H_bottom_face_m\n";
     for (const auto& smp : r.series) {
       const Real h = smp.level_up - smp.level_tail;
-      csv << fmt::format("{},{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
-                         smp.q / (h / L_), smp.porosity, smp.i_interior);
+      csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
+                         smp.q / (h / L_), smp.porosity, smp.i_interior, smp.H_top, smp.H_bot);
     }
     std::ofstream pc(ctx.out_dir / fmt::format("particles_{}.csv", k));
     pc << fmt::format(
