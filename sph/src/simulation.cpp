@@ -464,29 +464,26 @@ void Simulation<Dim>::fluid_forces() {
               const auto& q = S.particles;
               const Real mu_sum = mu_i + S.water.nu() * S.water.rho0();
               const Real c_mean = 0.5 * (F.water.c0() + S.water.c0());
-              const auto& nl = ff_[a][s];
-              if (!F.viscous_scale.empty() && !S.viscous_scale.empty()) {  // renormalised viscosity (FluidSet)
-                const Real ci = F.viscous_scale[static_cast<std::size_t>(i)];
-                for_each_neighbor(nl, i, [&](Index j) {
+              // `mu_of(j)`: the pair's mu_i + mu_j, divided by (c_i + c_j) / 2 with the renormalised viscosity
+              // (FluidSet); two instantiations, so that the plain loop carries no division for it.
+              auto pairs = [&](auto mu_of) {
+                for_each_neighbor(ff_[a][s], i, [&](Index j) {
                   const Vec<Dim> vij = vi - q.v[j];
-                  const Real mu = mu_sum * 2.0 / (ci + S.viscous_scale[static_cast<std::size_t>(j)]);
                   acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
-                                          p.pressure[i], q.pressure[j], vij, vij, mu, c_mean, av, h2, ni);
+                                          p.pressure[i], q.pressure[j], vij, vij, mu_of(j), c_mean, av, h2, ni);
                 });
-                continue;
-              }
-              for_each_neighbor(nl, i, [&](Index j) {
-                const Vec<Dim> vij = vi - q.v[j];
-                acc += fluid_force<Dim>(W, domain_.displacement(xi, q.x[j]), q.mass[j], p.rho[i], q.rho[j],
-                                        p.pressure[i], q.pressure[j], vij, vij, mu_sum, c_mean, av, h2, ni);
-              });
+              };
+              if (!F.viscous_scale.empty() && !S.viscous_scale.empty()) {
+                const Real ci = F.viscous_scale_of(i);
+                pairs([&](Index j) { return mu_sum * 2.0 / (ci + S.viscous_scale_of(j)); });
+              } else
+                pairs([&](Index) { return mu_sum; });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = fb_[a][b];
-              const Real mu_wall =
-                  2.0 * mu_i / (F.viscous_scale.empty() ? 1.0 : F.viscous_scale[static_cast<std::size_t>(i)]);
+              const Real mu_wall = 2.0 * mu_i / F.viscous_scale_of(i);
               for_each_neighbor(nl, i, [&](Index j) {
                 acc += fluid_force<Dim>(W, domain_.displacement(xi, w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                         p.pressure[i], w.pressure[j], normal_part<Dim>(vi - B.velocity, w.normal[j]),
@@ -605,8 +602,7 @@ void Simulation<Dim>::boundary_forces() {
               const auto& nl = bf_[b][s];
               for_each_neighbor(nl, j, [&](Index i) {
                 const Real ni = F.porosity_of(i);
-                const Real mu_wall =
-                    2.0 * mu_i / (F.viscous_scale.empty() ? 1.0 : F.viscous_scale[static_cast<std::size_t>(i)]);
+                const Real mu_wall = 2.0 * mu_i / F.viscous_scale_of(i);
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * fluid_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), w.mass[j], p.rho[i], w.rho[j],
                                                  p.pressure[i], w.pressure[j],

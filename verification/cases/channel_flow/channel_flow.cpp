@@ -104,20 +104,18 @@ class ChannelFlow final : public Case {
     if (std::abs(ylo - 0.5 * dx) > 1e-9 * width_ || std::abs(yhi - (width_ - 0.5 * dx)) > 1e-9 * width_)
       chk.fail("width", fmt::format("the fluid block spans y = {} ... {} m, not the channel 0 ... {} m", ylo - 0.5 * dx,
                                     yhi + 0.5 * dx, width_));
-    const int moving = moving_index(sim);
-    if (moving < 0) chk.fail("moving_wall", fmt::format("no [[boundary]] named '{}'", moving_wall_));
-    for (const auto& b : sim.boundaries()) {
+    for (const auto& b : sim.boundaries())
       if (b.velocity.squaredNorm() != 0.0)
         config.fail("boundary", fmt::format("'{}' has a velocity: both plates start at rest (the Couette run moves "
                                             "'{}')",
                                             b.particles.name(), moving_wall_));
-      const bool above =
-          std::all_of(b.particles.x.begin(), b.particles.x.end(), [&](const Vec<Dim>& x) { return x[1] > width_; });
-      if (&b == &sim.boundaries()[static_cast<std::size_t>(moving)] && !above)
-        chk.fail("moving_wall", fmt::format("'{}' must be the plate above the channel (y > {} m): the series moves the "
-                                            "plate at y = L",
-                                            moving_wall_, width_));
-    }
+    const int moving = moving_index(sim);
+    if (moving < 0) chk.fail("moving_wall", fmt::format("no [[boundary]] named '{}'", moving_wall_));
+    const auto& top = sim.boundaries()[static_cast<std::size_t>(moving)].particles.x;
+    if (!std::all_of(top.begin(), top.end(), [&](const Vec<Dim>& x) { return x[1] > width_; }))
+      chk.fail("moving_wall", fmt::format("'{}' must be the plate above the channel (y > {} m): the series moves the "
+                                          "plate at y = L",
+                                          moving_wall_, width_));
   }
 
   void run(const RunContext& ctx) override {

@@ -65,16 +65,6 @@ struct Domain {
     return d;
   }
 
-  /// Wraps a displacement to the nearest periodic image along periodic axes (as `displacement` does inline).
-  void nearest_image(Vec<Dim>& d) const {
-    for (int a = 0; a < Dim; ++a) {
-      if (periodic[a]) {
-        const Real L = hi[a] - lo[a];
-        d[a] -= L * std::nearbyint(d[a] / L);
-      }
-    }
-  }
-
   /// Map a position back into the box along periodic axes.
   Vec<Dim> wrap(Vec<Dim> x) const {
     for (int a = 0; a < Dim; ++a) {

@@ -86,6 +86,10 @@ struct FluidSet {
 
   /// n_a of particle i: 1 unless a coupled soil has filled `porosity`.
   Real porosity_of(Index i) const { return porosity.empty() ? 1.0 : porosity[static_cast<std::size_t>(i)]; }
+  /// c_a of particle i: 1 unless the renormalised viscosity has filled `viscous_scale`.
+  Real viscous_scale_of(Index i) const {
+    return viscous_scale.empty() ? 1.0 : viscous_scale[static_cast<std::size_t>(i)];
+  }
 };
 
 /// A solid (soil) set: stress from a constitutive model (Drucker-Prager or linear elastic), updated from
