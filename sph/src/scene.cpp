@@ -62,15 +62,25 @@ std::vector<Vec<Dim>> fill_box(const Vec<Dim>& lo, const Vec<Dim>& hi, Real dx) 
 }
 
 template <int Dim>
-Scene<Dim> build_scene(const Config& config, Real dx) {
+Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<KernelChoice>& kernel) {
   if (scene_dimension(config) != Dim) config.fail("dimension", fmt::format("does not match the solver's {}", Dim));
   Scene<Dim> scene;
   if (!(dx > 0.0)) throw CaseFileError(fmt::format("{}: particle spacing dx must be > 0, got {}", config.source(), dx));
   scene.dx = dx;
 
   const auto kc = config.table("kernel");
-  const Real h = kc.real("h_over_dx", Bounds::closed(1.0, 3.0)) * dx;
-  const auto kernel_name = kc.choice("name", {"cubic_spline", "wendland_c2"});
+  Real h = kc.real("h_over_dx", Bounds::closed(1.0, 3.0)) * dx;
+  auto kernel_name = kc.choice("name", {"cubic_spline", "wendland_c2"});
+  if (kernel) {
+    if (kernel->name != "cubic_spline" && kernel->name != "wendland_c2")
+      throw CaseFileError(fmt::format("{}: unknown kernel '{}' (cubic_spline, wendland_c2)", config.source(),
+                                      kernel->name));
+    if (!(kernel->h_over_dx >= 1.0 && kernel->h_over_dx <= 3.0))
+      throw CaseFileError(
+          fmt::format("{}: kernel h_over_dx = {} must lie in [1, 3]", config.source(), kernel->h_over_dx));
+    kernel_name = kernel->name;
+    h = kernel->h_over_dx * dx;
+  }
 
   const auto dc = config.table("domain");
   Domain<Dim> domain;
@@ -220,8 +230,8 @@ Scene<Dim> build_scene(const Config& config, Real dx) {
   return scene;
 }
 
-template Scene<2> build_scene<2>(const Config&, Real);
-template Scene<3> build_scene<3>(const Config&, Real);
+template Scene<2> build_scene<2>(const Config&, Real, const std::optional<KernelChoice>&);
+template Scene<3> build_scene<3>(const Config&, Real, const std::optional<KernelChoice>&);
 template std::vector<Vec<1>> fill_box<1>(const Vec<1>&, const Vec<1>&, Real);
 template std::vector<Vec<2>> fill_box<2>(const Vec<2>&, const Vec<2>&, Real);
 template std::vector<Vec<3>> fill_box<3>(const Vec<3>&, const Vec<3>&, Real);

@@ -252,6 +252,34 @@ TEST(Scene, BadValuesNameFileKeyAndValue) {
   expect_error("xsph = 0.1", "xsph = 0.1\nxspf = 0.2", "unknown key fluid[0].xspf");
 }
 
+// A case's kernel study builds the same scene with another kernel; the case file's [kernel] keys are still checked.
+TEST(Scene, KernelChoiceReplacesTheCaseFilesKernel) {
+  const auto config = sph::io::Config::parse(kScene, "scene.toml");
+  const auto plain = sph::io::build_scene<2>(config, kDx);
+  EXPECT_EQ(plain.sim->kernel().index(), 0u);  // cubic_spline, as the file says
+  EXPECT_DOUBLE_EQ(plain.sim->h(), 1.2 * kDx);
+  const auto study = sph::io::build_scene<2>(config, kDx, sph::io::KernelChoice{"wendland_c2", 1.5});
+  EXPECT_EQ(study.sim->kernel().index(), 1u);
+  EXPECT_DOUBLE_EQ(study.sim->h(), 1.5 * kDx);
+  EXPECT_EQ(study.sim->fluids()[0].particles.size(), plain.sim->fluids()[0].particles.size());
+  EXPECT_NO_THROW(config.check_all_used());
+  for (const auto& bad : {sph::io::KernelChoice{"gaussian", 1.5}, sph::io::KernelChoice{"wendland_c2", 0.5}}) {
+    try {
+      (void)sph::io::build_scene<2>(config, kDx, bad);
+      FAIL() << "accepted kernel " << bad.name << ", h/dx = " << bad.h_over_dx;
+    } catch (const sph::io::CaseFileError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("scene.toml"));
+      EXPECT_THAT(e.what(), HasSubstr(bad.name == "gaussian" ? "gaussian" : "0.5"));
+    }
+  }
+  // The case file's own keys are validated even when they are replaced.
+  std::string text = kScene;
+  text.replace(text.find("h_over_dx = 1.2"), 15, "h_over_dx = 9.0");
+  EXPECT_THROW((void)sph::io::build_scene<2>(sph::io::Config::parse(text, "scene.toml"), kDx,
+                                             sph::io::KernelChoice{"wendland_c2", 1.5}),
+               sph::io::CaseFileError);
+}
+
 }  // namespace
 
 namespace {

@@ -1,5 +1,6 @@
-"""Figures of falling_head (paper Figs. 9-11): q against i, k_sph against time, mean k_sph against the input k,
-h(t) against Darcy's exponential decay, and the final particles coloured by pore pressure."""
+"""Figures of falling_head (paper Figs. 9-11): q against i, k_sph against time (with the kernel study's runs, if
+any, dotted), mean k_sph against the input k, h(t) against Darcy's exponential decay, and the final particles
+coloured by pore pressure."""
 import csv
 import glob
 import math
@@ -50,6 +51,11 @@ def main(out):
     ax_qi.set_ylabel("Darcy flux q = n v_pore [cm/s]")
     ax_qi.set_title("q against i (lines: q = k i)")
     ax_qi.legend(fontsize=8)
+    for path in sorted(glob.glob(os.path.join(out, "study_series_*.csv"))):  # the kernel study (not checked)
+        meta, c = read(path)
+        keep = [j for j, t in enumerate(c["t_s"]) if t >= skip]
+        ax_kt.plot([c["t_s"][j] for j in keep], [c["k_sph_m_per_s"][j] * 100 for j in keep], ":", lw=1.2,
+                   label=f"h0 = {meta['h0']:g} m, kernel study (h = {meta['h_over_dx']:g} dx; reported)")
     ax_kt.set_xlabel("t [s]")
     ax_kt.set_ylabel("k_sph = q / i [cm/s]")
     ax_kt.set_title("k_sph at the output times (dashed: input k)")

@@ -32,6 +32,7 @@ struct Sample {
 
 struct Run {
   Real k = 0.0, h0 = 0.0;  ///< permeability [m/s] and initial head [m]
+  bool study = false;      ///< run with the kernel study's kernel (reported, not checked)
   std::vector<Sample> series{};
   Real max_k_error = 0.0, mean_k = 0.0;  ///< over output times after the start-up
   Real max_k_interior_error = 0.0;       ///< the same with the interior gradient (diagnostic)
@@ -85,6 +86,16 @@ class FallingHead final : public Case {
     for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(ks.size()) - 1)))
       for (const auto h0 : heads) runs_.push_back({ks[static_cast<std::size_t>(k)], h0});
     if (runs_.empty()) tier.fail("runs", "at least one run is required");
+    if (chk.has("kernel_study")) {
+      const auto ks_table = chk.table("kernel_study");
+      study_ = io::KernelChoice{ks_table.choice("name", {"cubic_spline", "wendland_c2"}),
+                                ks_table.real("h_over_dx", io::Bounds::closed(1.0, 3.0))};
+    }
+    if (tier.has("kernel_study")) {
+      if (!study_) tier.fail("kernel_study", "needs a [check.kernel_study] table with the kernel's name and h_over_dx");
+      for (const auto k : tier.reals("kernel_study", io::Bounds::closed(0, static_cast<Real>(ks.size()) - 1)))
+        for (const auto h0 : heads) runs_.push_back({ks[static_cast<std::size_t>(k)], h0, true});
+    }
     auto scene = io::build_scene<Dim>(config, dx_);
     const auto& sim = *scene.sim;
     if (sim.soils().size() != 1 || sim.fluids().size() != 1 || !sim.soils()[0].seepage.enabled())
@@ -106,12 +117,12 @@ class FallingHead final : public Case {
     const std::string darcy = "Darcy (1856): q = k i, i = h / L";
     std::vector<Real> done;
     for (const auto& r : runs_) {  // one q-i line per k, through the output times of all its heads
-      if (std::find(done.begin(), done.end(), r.k) != done.end()) continue;
+      if (r.study || std::find(done.begin(), done.end(), r.k) != done.end()) continue;
       done.push_back(r.k);
       std::vector<Real> is, qs;
       Real q_max = 0.0;
       for (const auto& o : runs_)
-        if (o.k == r.k) {
+        if (o.k == r.k && !o.study) {
           is.insert(is.end(), o.is.begin(), o.is.end());
           qs.insert(qs.end(), o.qs.begin(), o.qs.end());
           q_max = std::max(q_max, o.q_max);
@@ -125,6 +136,7 @@ class FallingHead final : public Case {
                                  darcy, is.size(), *i_lo, *i_hi, qi.slope / r.k));
     }
     for (const auto& r : runs_) {
+      if (r.study) continue;
       const std::string tag = fmt::format("k = {} cm/s, h0 = {} m", r.k * 100.0, r.h0);
       checks.at_most(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error, 0.0,
                      k_tol_, "-", darcy + "; k_sph = n v_pore / i (REFERENCE.md: within 5 % at every output time)");
@@ -158,6 +170,21 @@ class FallingHead final : public Case {
                   "1 if the water's volume is conserved (levels from the top particle row; resolution ~1 mm)");
       checks.info(fmt::format("settlement of the sample's top, {}", tag), r.settlement, "m",
                   fmt::format("{} soil particles; elastic compression under the seepage force", r.soil));
+    }
+    for (const auto& r : runs_) {  // reported beside the checks above, which keep the case file's kernel
+      if (!r.study) continue;
+      const std::string tag = fmt::format("k = {} cm/s, h0 = {} m, kernel study: {}, h = {} dx", r.k * 100.0, r.h0,
+                                          study_->name, study_->h_over_dx);
+      const std::string why =
+          "not the case file's kernel (REFERENCE.md: h = 1.2 dx): how much of the error above is the discretisation "
+          "of the sample's faces";
+      checks.info(fmt::format("max |k_sph / k - 1| over output times t >= {} s, {}", skip_, tag), r.max_k_error, "-",
+                  fmt::format("{}; the check above allows {}", why, k_tol_));
+      checks.info(fmt::format("mean k_sph / k, {}", tag), r.mean_k / r.k, "-", why);
+      checks.info(fmt::format("share of h taken by the bottom face, the plate and the chamber, {}", tag),
+                  r.share_bottom, "-", "head budget as above");
+      checks.info(fmt::format("largest soil displacement / dx, {}", tag), r.max_displacement / dx_, "-",
+                  fmt::format("the check above allows {}", disp_tol_));
     }
   }
 
@@ -289,7 +316,7 @@ class FallingHead final : public Case {
   }
 
   void run_one(Run& r, const RunContext& ctx, std::size_t k) {
-    auto scene = io::build_scene<Dim>(*config_, dx_);
+    auto scene = io::build_scene<Dim>(*config_, dx_, r.study ? study_ : std::nullopt);
     auto& sim = *scene.sim;
     sim.soils()[0].seepage.permeability = r.k;
     drain_above(sim.fluids()[0], sample_[2], tail0_ + r.h0, dx_);  // the standpipe starts at h0
@@ -320,8 +347,9 @@ class FallingHead final : public Case {
                    }});
     run_until<Dim>(sim, end_, obs, [&](const ProgressInfo& pi) {
       ctx.progress((static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(runs_.size()),
-                   fmt::format("k = {} cm/s, h0 = {} m, dx = {} m: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s",
-                               r.k * 100, r.h0, dx_, pi.time, pi.end_time, pi.steps_per_second, pi.eta_seconds));
+                   fmt::format("k = {} cm/s, h0 = {} m, dx = {} m{}: t = {:.2f} / {} s, {:.0f} steps/s, ETA {:.0f} s",
+                               r.k * 100, r.h0, dx_, r.study ? ", kernel study" : "", pi.time, pi.end_time,
+                               pi.steps_per_second, pi.eta_seconds));
     });
     Real m1 = 0;
     for (Index i = 0; i < w.size(); ++i) m1 += w.mass[i];
@@ -370,9 +398,12 @@ class FallingHead final : public Case {
   }
 
   void write(const Run& r, const RunContext& ctx, std::size_t k, const Simulation<Dim>& sim) const {
-    std::ofstream csv(ctx.out_dir / fmt::format("series_{}.csv", k));
-    csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m\n", r.k,
-                       r.h0, dx_, L_, Ws_, Wt_)
+    // A kernel study's files are named study_*.csv, so that the figures tell them from the checked runs.
+    const std::string prefix = r.study ? "study_" : "";
+    std::ofstream csv(ctx.out_dir / fmt::format("{}series_{}.csv", prefix, k));
+    csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m, kernel = {}, "
+                       "h_over_dx = {}\n",
+                       r.k, r.h0, dx_, L_, Ws_, Wt_, kernel_names[sim.kernel().index()], sim.h() / dx_)
         << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity,i_interior,H_top_face_m,"
            "H_bottom_face_m\n";
     for (const auto& smp : r.series) {
@@ -380,7 +411,7 @@ class FallingHead final : public Case {
       csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", smp.t, smp.level_up, smp.level_tail, h, h / L_, smp.q,
                          smp.q / (h / L_), smp.porosity, smp.i_interior, smp.H_top, smp.H_bot);
     }
-    std::ofstream pc(ctx.out_dir / fmt::format("particles_{}.csv", k));
+    std::ofstream pc(ctx.out_dir / fmt::format("{}particles_{}.csv", prefix, k));
     pc << fmt::format(
         "# particles at t = {} s, k = {} m/s\nset,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa\n"
         "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n",
@@ -396,6 +427,7 @@ class FallingHead final : public Case {
   }
 
   std::optional<io::Config> config_;
+  std::optional<io::KernelChoice> study_;  ///< [check.kernel_study]
   std::vector<Real> sample_, tail_, middle_;
   Real up0_ = 0, tail0_ = 0, skip_ = 0, k_tol_ = 0, icpt_tol_ = 0, decay_tol_ = 0, decay_min_drop_ = 0, disp_tol_ = 0;
   Real dx_ = 0, end_ = 0, series_every_ = 0, L_ = 0, Ws_ = 0, Wt_ = 0;

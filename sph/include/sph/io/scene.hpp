@@ -40,6 +40,8 @@
 #include <sph/scheme/simulation.hpp>
 
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace sph::io {
 
@@ -60,9 +62,16 @@ struct Scene {
 /// Read the dimension of a case file (key `dimension`, 2 or 3).
 int scene_dimension(const Config& config);
 
-/// Build the scene at particle spacing dx.
+/// A kernel in place of the case file's [kernel] table, whose keys are still read and checked: for a case that
+/// reports a kernel study beside the results of the case file's own kernel.
+struct KernelChoice {
+  std::string name;      ///< "cubic_spline" or "wendland_c2"
+  Real h_over_dx = 0.0;  ///< in [1, 3], as the table's key
+};
+
+/// Build the scene at particle spacing dx (with `kernel`, that kernel instead of the case file's).
 template <int Dim>
-Scene<Dim> build_scene(const Config& config, Real dx);
+Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<KernelChoice>& kernel = std::nullopt);
 
 /// Lattice points x0 + (i + 1/2) dx filling box [lo, hi] (inclusive within dx/1000).
 template <int Dim>
