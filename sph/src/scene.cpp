@@ -3,7 +3,9 @@
 #include <sph/materials/material_point.hpp>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace sph::io {
@@ -70,11 +72,11 @@ Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<Kernel
 
   const auto kc = config.table("kernel");
   Real h = kc.real("h_over_dx", Bounds::closed(1.0, 3.0)) * dx;
-  auto kernel_name = kc.choice("name", {"cubic_spline", "wendland_c2"});
+  auto kernel_name = kc.choice("name", {kernel_names.begin(), kernel_names.end()});
   if (kernel) {
-    if (kernel->name != "cubic_spline" && kernel->name != "wendland_c2")
-      throw CaseFileError(fmt::format("{}: unknown kernel '{}' (cubic_spline, wendland_c2)", config.source(),
-                                      kernel->name));
+    if (std::find(kernel_names.begin(), kernel_names.end(), kernel->name) == kernel_names.end())
+      throw CaseFileError(fmt::format("{}: unknown kernel '{}' ({})", config.source(), kernel->name,
+                                      fmt::join(kernel_names, ", ")));
     if (!(kernel->h_over_dx >= 1.0 && kernel->h_over_dx <= 3.0))
       throw CaseFileError(
           fmt::format("{}: kernel h_over_dx = {} must lie in [1, 3]", config.source(), kernel->h_over_dx));

@@ -275,9 +275,14 @@ TEST(Scene, KernelChoiceReplacesTheCaseFilesKernel) {
   // The case file's own keys are validated even when they are replaced.
   std::string text = kScene;
   text.replace(text.find("h_over_dx = 1.2"), 15, "h_over_dx = 9.0");
-  EXPECT_THROW((void)sph::io::build_scene<2>(sph::io::Config::parse(text, "scene.toml"), kDx,
-                                             sph::io::KernelChoice{"wendland_c2", 1.5}),
-               sph::io::CaseFileError);
+  try {
+    (void)sph::io::build_scene<2>(sph::io::Config::parse(text, "scene.toml"), kDx,
+                                  sph::io::KernelChoice{"wendland_c2", 1.5});
+    FAIL() << "accepted h_over_dx = 9.0 in the file";
+  } catch (const sph::io::CaseFileError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("scene.toml"));
+    EXPECT_THAT(e.what(), HasSubstr("kernel.h_over_dx"));
+  }
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ def main(out):
         meta, c = read(path)
         keep = [j for j, t in enumerate(c["t_s"]) if t >= skip]
         ax_kt.plot([c["t_s"][j] for j in keep], [c["k_sph_m_per_s"][j] * 100 for j in keep], ":", lw=1.2,
-                   label=f"h0 = {meta['h0']:g} m, kernel study (h = {meta['h_over_dx']:g} dx; reported)")
+                   label=f"k = {meta['k'] * 100:g} cm/s, h0 = {meta['h0']:g} m, kernel study (h = {meta['h_over_dx']:g} dx; "
+                   "reported)")
     ax_kt.set_xlabel("t [s]")
     ax_kt.set_ylabel("k_sph = q / i [cm/s]")
     ax_kt.set_title("k_sph at the output times (dashed: input k)")

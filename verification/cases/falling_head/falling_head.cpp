@@ -87,9 +87,10 @@ class FallingHead final : public Case {
       for (const auto h0 : heads) runs_.push_back({ks[static_cast<std::size_t>(k)], h0});
     if (runs_.empty()) tier.fail("runs", "at least one run is required");
     if (chk.has("kernel_study")) {
+      // h <= 1.5 dx: the case file's walls are 3 layers thick, which covers the kernel's support 2h up to there.
       const auto ks_table = chk.table("kernel_study");
-      study_ = io::KernelChoice{ks_table.choice("name", {"cubic_spline", "wendland_c2"}),
-                                ks_table.real("h_over_dx", io::Bounds::closed(1.0, 3.0))};
+      study_ = io::KernelChoice{ks_table.choice("name", {kernel_names.begin(), kernel_names.end()}),
+                                ks_table.real("h_over_dx", io::Bounds::closed(1.0, 1.5))};
     }
     if (tier.has("kernel_study")) {
       if (!study_) tier.fail("kernel_study", "needs a [check.kernel_study] table with the kernel's name and h_over_dx");
@@ -98,6 +99,9 @@ class FallingHead final : public Case {
     }
     auto scene = io::build_scene<Dim>(config, dx_);
     const auto& sim = *scene.sim;
+    // Measuring windows keep 2h of the case file's kernel from the side walls, also in a kernel study's runs, so
+    // that both measure over the same strip.
+    wall_margin_ = 2.0 * sim.h();
     if (sim.soils().size() != 1 || sim.fluids().size() != 1 || !sim.soils()[0].seepage.enabled())
       config.fail("soil", "falling_head needs one [[soil]] with [soil.seepage] and one [[fluid]]");
     if (!std::holds_alternative<DruckerPrager>(sim.soils()[0].material))
@@ -185,6 +189,28 @@ class FallingHead final : public Case {
                   r.share_bottom, "-", "head budget as above");
       checks.info(fmt::format("largest soil displacement / dx, {}", tag), r.max_displacement / dx_, "-",
                   fmt::format("the check above allows {}", disp_tol_));
+      checks.info(fmt::format("d ln h / dt, {} (h fell {:.2f} %)", tag, 100.0 * r.drop), r.decay, "1/s",
+                  fmt::format("Darcy {:.5g}; the check above allows {} relative once h has fallen {} %",
+                              -rate * r.k / L_, decay_tol_, 100.0 * decay_min_drop_));
+      checks.info(fmt::format("relative change of the water mass, {}", tag), r.mass_error, "-",
+                  "the check above allows 1e-12");
+    }
+    std::vector<Real> study_done;
+    for (const auto& r : runs_) {  // the study's q-i line per k, through its heads
+      if (!r.study || std::find(study_done.begin(), study_done.end(), r.k) != study_done.end()) continue;
+      study_done.push_back(r.k);
+      std::vector<Real> is, qs;
+      Real q_max = 0.0;
+      for (const auto& o : runs_)
+        if (o.study && o.k == r.k) {
+          is.insert(is.end(), o.is.begin(), o.is.end());
+          qs.insert(qs.end(), o.qs.begin(), o.qs.end());
+          q_max = std::max(q_max, o.q_max);
+        }
+      checks.info(fmt::format("|intercept| / q_max of the q-i line, k = {} cm/s, kernel study: {}, h = {} dx",
+                              r.k * 100.0, study_->name, study_->h_over_dx),
+                  std::abs(fit_line(is, qs).intercept) / q_max, "-",
+                  fmt::format("{} points; the check above allows {}", is.size(), icpt_tol_));
     }
   }
 
@@ -252,7 +278,7 @@ class FallingHead final : public Case {
   /// walls and `interior_inset` inside both faces), evaluated at the top and the bottom face.
   std::pair<Real, Real> interior_line(const Simulation<Dim>& sim) const {
     const auto& w = sim.fluids()[0].particles;
-    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = 2.0 * sim.h();
+    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = wall_margin_;
     std::vector<Real> ys, Hs;
     for (Index i = 0; i < w.size(); ++i) {
       const Vec<Dim>& x = w.x[i];
@@ -272,7 +298,7 @@ class FallingHead final : public Case {
   /// gradient that drives the flux, against i = h / L, which includes the faces).
   Real interior_gradient(const Simulation<Dim>& sim) const {
     const auto& w = sim.fluids()[0].particles;
-    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = 2.0 * sim.h();
+    const Real rho_g = sim.fluids()[0].water.rho0() * sim.gravity().norm(), margin = wall_margin_;
     const Real y_top = sample_[3] - interior_inset, y_bot = sample_[1] + interior_inset;
     Real h_top = 0, h_bot = 0;
     int n_top = 0, n_bot = 0;
@@ -293,7 +319,7 @@ class FallingHead final : public Case {
     const auto& F = sim.fluids()[0];
     const auto& w = F.particles;
     const auto& s = sim.soils()[0].particles;
-    const Real margin = 2.0 * sim.h();  // away from the side walls
+    const Real margin = wall_margin_;  // away from the side walls (as every window)
     auto in_middle = [&](const Vec<Dim>& x) {
       return x[0] > sample_[0] + margin && x[0] < sample_[2] - margin && x[1] > middle_[0] && x[1] < middle_[1];
     };
@@ -428,6 +454,7 @@ class FallingHead final : public Case {
 
   std::optional<io::Config> config_;
   std::optional<io::KernelChoice> study_;  ///< [check.kernel_study]
+  Real wall_margin_ = 0;                   ///< measuring windows keep this far from the side walls [m]
   std::vector<Real> sample_, tail_, middle_;
   Real up0_ = 0, tail0_ = 0, skip_ = 0, k_tol_ = 0, icpt_tol_ = 0, decay_tol_ = 0, decay_min_drop_ = 0, disp_tol_ = 0;
   Real dx_ = 0, end_ = 0, series_every_ = 0, L_ = 0, Ws_ = 0, Wt_ = 0;
