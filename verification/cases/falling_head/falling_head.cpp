@@ -119,25 +119,15 @@ class FallingHead final : public Case {
   void evaluate(CheckList& checks) override {
     const Real rate = 1.0 + Ws_ / Wt_;  // h(t) = h0 exp(-rate k t / L)
     const std::string darcy = "Darcy (1856): q = k i, i = h / L";
-    std::vector<Real> done;
-    for (const auto& r : runs_) {  // one q-i line per k, through the output times of all its heads
-      if (r.study || std::find(done.begin(), done.end(), r.k) != done.end()) continue;
-      done.push_back(r.k);
-      std::vector<Real> is, qs;
-      Real q_max = 0.0;
-      for (const auto& o : runs_)
-        if (o.k == r.k && !o.study) {
-          is.insert(is.end(), o.is.begin(), o.is.end());
-          qs.insert(qs.end(), o.qs.begin(), o.qs.end());
-          q_max = std::max(q_max, o.q_max);
-        }
-      const Line qi = fit_line(is, qs);
-      const auto [i_lo, i_hi] = std::minmax_element(is.begin(), is.end());
-      checks.at_most(fmt::format("|intercept| / q_max of the q-i line, k = {} cm/s", r.k * 100.0),
-                     std::abs(qi.intercept) / q_max, 0.0, icpt_tol_, "-",
+    for (const Real k : permeabilities(false)) {  // one q-i line per k, through the output times of all its heads
+      const auto pts = qi_points(k, false);
+      const Line qi = fit_line(pts.is, pts.qs);
+      const auto [i_lo, i_hi] = std::minmax_element(pts.is.begin(), pts.is.end());
+      checks.at_most(fmt::format("|intercept| / q_max of the q-i line, k = {} cm/s", k * 100.0),
+                     std::abs(qi.intercept) / pts.q_max, 0.0, icpt_tol_, "-",
                      fmt::format("{}: a line through the origin (REFERENCE.md: below 5 %); {} points, i from {:.3f} to "
                                  "{:.3f}, slope / k = {:.4f}",
-                                 darcy, is.size(), *i_lo, *i_hi, qi.slope / r.k));
+                                 darcy, pts.is.size(), *i_lo, *i_hi, qi.slope / k));
     }
     for (const auto& r : runs_) {
       if (r.study) continue;
@@ -195,26 +185,40 @@ class FallingHead final : public Case {
       checks.info(fmt::format("relative change of the water mass, {}", tag), r.mass_error, "-",
                   "the check above allows 1e-12");
     }
-    std::vector<Real> study_done;
-    for (const auto& r : runs_) {  // the study's q-i line per k, through its heads
-      if (!r.study || std::find(study_done.begin(), study_done.end(), r.k) != study_done.end()) continue;
-      study_done.push_back(r.k);
-      std::vector<Real> is, qs;
-      Real q_max = 0.0;
-      for (const auto& o : runs_)
-        if (o.study && o.k == r.k) {
-          is.insert(is.end(), o.is.begin(), o.is.end());
-          qs.insert(qs.end(), o.qs.begin(), o.qs.end());
-          q_max = std::max(q_max, o.q_max);
-        }
+    for (const Real k : permeabilities(true)) {  // the study's q-i line per k, through its heads
+      const auto pts = qi_points(k, true);
       checks.info(fmt::format("|intercept| / q_max of the q-i line, k = {} cm/s, kernel study: {}, h = {} dx",
-                              r.k * 100.0, study_->name, study_->h_over_dx),
-                  std::abs(fit_line(is, qs).intercept) / q_max, "-",
-                  fmt::format("{} points; the check above allows {}", is.size(), icpt_tol_));
+                              k * 100.0, study_->name, study_->h_over_dx),
+                  std::abs(fit_line(pts.is, pts.qs).intercept) / pts.q_max, "-",
+                  fmt::format("{} points; the check above allows {}", pts.is.size(), icpt_tol_));
     }
   }
 
  private:
+  /// The distinct permeabilities of the checked runs (`study` false) or of the kernel study's, in run order.
+  std::vector<Real> permeabilities(bool study) const {
+    std::vector<Real> ks;
+    for (const auto& r : runs_)
+      if (r.study == study && std::find(ks.begin(), ks.end(), r.k) == ks.end()) ks.push_back(r.k);
+    return ks;
+  }
+
+  /// The (i, q) points of every run of permeability k among the checked runs or the study's, and their largest q.
+  struct QiPoints {
+    std::vector<Real> is, qs;
+    Real q_max = 0.0;
+  };
+  QiPoints qi_points(Real k, bool study) const {
+    QiPoints pts;
+    for (const auto& r : runs_)
+      if (r.k == k && r.study == study) {
+        pts.is.insert(pts.is.end(), r.is.begin(), r.is.end());
+        pts.qs.insert(pts.qs.end(), r.qs.begin(), r.qs.end());
+        pts.q_max = std::max(pts.q_max, r.q_max);
+      }
+    return pts;
+  }
+
   /// Level of the free surface over x in (x0, x1) (reservoir.hpp).
   Real level(const ParticleSet<Dim>& p, Real x0, Real x1) const { return free_surface_level(p, x0, x1, dx_); }
 
