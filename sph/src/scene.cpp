@@ -75,8 +75,8 @@ Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<Kernel
   auto kernel_name = kc.choice("name", {kernel_names.begin(), kernel_names.end()});
   if (kernel) {
     if (std::find(kernel_names.begin(), kernel_names.end(), kernel->name) == kernel_names.end())
-      throw CaseFileError(fmt::format("{}: unknown kernel '{}' ({})", config.source(), kernel->name,
-                                      fmt::join(kernel_names, ", ")));
+      throw CaseFileError(
+          fmt::format("{}: unknown kernel '{}' ({})", config.source(), kernel->name, fmt::join(kernel_names, ", ")));
     if (!(kernel->h_over_dx >= 1.0 && kernel->h_over_dx <= 3.0))
       throw CaseFileError(
           fmt::format("{}: kernel h_over_dx = {} must lie in [1, 3]", config.source(), kernel->h_over_dx));

@@ -431,9 +431,10 @@ class FallingHead final : public Case {
     // A kernel study's files are named study_*.csv, so that the figures tell them from the checked runs.
     const std::string prefix = r.study ? "study_" : "";
     std::ofstream csv(ctx.out_dir / fmt::format("{}series_{}.csv", prefix, k));
-    csv << fmt::format("# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m, kernel = {}, "
-                       "h_over_dx = {}\n",
-                       r.k, r.h0, dx_, L_, Ws_, Wt_, kernel_names[sim.kernel().index()], sim.h() / dx_)
+    csv << fmt::format(
+               "# falling head, k = {} m/s, h0 = {} m, dx = {} m, L = {} m, W_s = {} m, W_t = {} m, kernel = {}, "
+               "h_over_dx = {}\n",
+               r.k, r.h0, dx_, L_, Ws_, Wt_, kernel_names[sim.kernel().index()], sim.h() / dx_)
         << "t_s,standpipe_level_m,tail_level_m,h_m,i,q_m_per_s,k_sph_m_per_s,porosity,i_interior,H_top_face_m,"
            "H_bottom_face_m\n";
     for (const auto& smp : r.series) {
