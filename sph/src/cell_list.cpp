@@ -180,7 +180,7 @@ struct WriteSink {
 /// the cell order: they are scanned as one run (the same points in the same order as cell by cell).
 /// In a domain without a periodic axis, and where the compiler targets AVX-512, a run tests eight points at a time
 /// and hands the sink a mask: the same points in the same order as the scalar loop, which takes 8 times the
-/// instructions and a data-dependent branch per point (timings: README, Performance).
+/// instructions and a data-dependent branch per point (timings: benchmarks/README.md).
 /// Both round |d|^2 as squared_distance() does, so points at exactly the radius fall alike; the unit tests
 /// compare the lists with a brute-force search on random points and on lattices on the cells' edges.
 template <int Dim>
