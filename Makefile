@@ -14,13 +14,14 @@ build: setup
 	@cmake --preset release > /dev/null
 	@cmake --build --preset release -j $(JOBS)
 
-## make verify: the full verification suite (paper resolution); report in reports/latest/
+## make verify: the full verification suite (paper resolution); report in reports/latest/; JOBS cases at once, one
+## thread each (same numbers as one at a time)
 verify: build
-	$(SPH) verify --tier full --report reports/latest
+	$(SPH) verify --tier full --report reports/latest --jobs $(JOBS)
 
 ## make verify-quick: the quick tier (what CI runs inside `make test`)
 verify-quick: build
-	$(SPH) verify --tier quick --report reports/latest
+	$(SPH) verify --tier quick --report reports/latest --jobs $(JOBS)
 
 ## make test: unit tests and the quick verification tier through CTest
 test: build

@@ -1,5 +1,5 @@
 /// The `sph` command-line program.
-///   sph verify [--tier quick|full] [--case NAME]... [--case-file FILE.toml] [--report DIR] [--threads N]
+///   sph verify [--tier quick|full] [--case NAME]... [--case-file FILE.toml] [--report DIR] [--threads N] [--jobs N]
 ///   sph run CASE.toml [--out DIR] [--threads N] [--restart CHECKPOINT] [--tier quick|full] [--end T]
 ///   sph list
 ///   sph point MATERIAL.toml [--out FILE.csv]
@@ -9,8 +9,8 @@
 #include <sph/io/run_case.hpp>
 #include <sph/materials/material_point.hpp>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 
@@ -33,8 +33,13 @@ int main(int argc, char** argv) {
   verify->add_option("--case-file", case_file, "run a variant of a case from this file")->check(CLI::ExistingFile);
   verify->add_option("--report", vopt.report_dir, "report folder");
   verify->add_option("--threads", vopt.threads, "OpenMP threads (0: default)")->check(CLI::NonNegativeNumber);
+  verify
+      ->add_option("--jobs", vopt.jobs,
+                   "cases run at once, each on threads / jobs OpenMP threads (default 1; the numbers do not change)")
+      ->check(CLI::PositiveNumber);
   verify->add_option("--cases-dir", vopt.cases_dir, "folder of <case>/case.toml");
-  verify->add_flag("--no-figures", [&](std::int64_t) { vopt.figures = false; }, "do not draw figures");
+  verify->add_flag(
+      "--no-figures", [&](std::int64_t) { vopt.figures = false; }, "do not draw figures");
   verify->add_flag("--quiet", vopt.quiet, "no progress lines");
   verify->add_flag("--setup-only", vopt.setup_only,
                    "set each case up without running it: reads and checks the tier's case files (bad keys, values, "

@@ -17,8 +17,8 @@ namespace sph::verify {
 using Progress = std::function<void(double fraction, const std::string& message)>;
 
 struct RunContext {
-  std::string tier;                  ///< "quick" or "full"
-  std::filesystem::path out_dir;     ///< this case's folder in the report, for its data files
+  std::string tier;               ///< "quick" or "full"
+  std::filesystem::path out_dir;  ///< this case's folder in the report, for its data files
   int threads = 1;
   Progress progress = [](double, const std::string&) {};
 };
@@ -35,7 +35,7 @@ class Case {
 
 struct CaseInfo {
   std::string name;
-  std::string summary;                          ///< one line: what it verifies
+  std::string summary;  ///< one line: what it verifies
   std::function<std::unique_ptr<Case>()> make;
 };
 

@@ -9,7 +9,7 @@ namespace sph::verify {
 
 struct ReferenceTable {
   std::filesystem::path file;
-  std::vector<std::string> header;                  ///< '#' lines (source, units, tolerance)
+  std::vector<std::string> header;  ///< '#' lines (source, units, tolerance)
   std::vector<std::string> columns;
   std::vector<std::vector<std::string>> rows;
 

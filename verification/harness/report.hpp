@@ -7,7 +7,8 @@
 ///  "passed": true}]}], "passed": 0, "failed": 0}
 /// Extensions: each check also has "comparison" (within|at_least|at_most); each case has "summary",
 /// "info" (rows without pass/fail), "figures" and "error" (set when the case could not run, which counts
-/// as one failed check named "case ran").
+/// as one failed check named "case ran"), and "threads" (its OpenMP threads); the top level has "jobs" (cases run
+/// at once) and "wall_seconds" (the whole run).
 #include "check.hpp"
 
 #include <filesystem>
@@ -23,12 +24,15 @@ struct CaseResult {
   double wall_seconds = 0.0;
   std::vector<Check> checks;
   std::vector<Info> infos;
-  std::vector<std::string> figures;   ///< PNG paths relative to the report folder
-  std::string error;                  ///< non-empty when setup/run threw
+  std::vector<std::string> figures;  ///< PNG paths relative to the report folder
+  std::string error;                 ///< non-empty when setup/run threw
+  int threads = 0;                   ///< OpenMP threads the case ran on (0: not recorded)
 };
 
 struct Report {
   std::string tier;
+  int jobs = 1;               ///< cases run at once
+  double wall_seconds = 0.0;  ///< the whole run (0: not recorded)
   std::vector<CaseResult> cases;
   int passed() const;
   int failed() const;

@@ -38,7 +38,9 @@ std::string num(double x) {
 }
 
 std::string tolerance_text(const Check& c) {
-  const char* op = c.comparison == Comparison::within ? "±" : c.comparison == Comparison::at_least ? "≥ ref −" : "≤ ref +";
+  const char* op = c.comparison == Comparison::within     ? "±"
+                   : c.comparison == Comparison::at_least ? "≥ ref −"
+                                                          : "≤ ref +";
   if (c.tolerance_kind == ToleranceKind::relative) return fmt::format("{} {}%", op, num(100.0 * c.tolerance));
   return fmt::format("{} {}", op, num(c.tolerance));
 }
@@ -46,9 +48,12 @@ std::string tolerance_text(const Check& c) {
 std::string escape_md(std::string s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '|') out += "\\|";
-    else if (ch == '\n') out += ' ';
-    else out += ch;
+    if (ch == '|')
+      out += "\\|";
+    else if (ch == '\n')
+      out += ' ';
+    else
+      out += ch;
   }
   return out;
 }
@@ -57,11 +62,20 @@ std::string escape_xml(const std::string& s) {
   std::string out;
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -106,13 +120,15 @@ std::string to_json(const Report& r) {
     json infos = json::array();
     for (const auto& i : c.infos)
       infos.push_back({{"name", i.name}, {"value", number(i.value)}, {"unit", i.unit}, {"note", i.note}});
-    json jc = {{"name", c.name},         {"wall_seconds", c.wall_seconds}, {"checks", checks},
-               {"summary", c.summary},   {"case_file", c.case_file},       {"info", infos},
+    json jc = {{"name", c.name},       {"wall_seconds", c.wall_seconds}, {"checks", checks},
+               {"summary", c.summary}, {"case_file", c.case_file},       {"info", infos},
                {"figures", c.figures}};
     if (!c.error.empty()) jc["error"] = c.error;
+    if (c.threads > 0) jc["threads"] = c.threads;
     cases.push_back(std::move(jc));
   }
-  json j = {{"tier", r.tier}, {"cases", cases}, {"passed", r.passed()}, {"failed", r.failed()}};
+  json j = {{"tier", r.tier},       {"cases", cases}, {"passed", r.passed()},
+            {"failed", r.failed()}, {"jobs", r.jobs}, {"wall_seconds", r.wall_seconds}};
   return j.dump(2) + "\n";
 }
 
@@ -120,6 +136,8 @@ Report read_json(const std::string& text) {
   const json j = json::parse(text);
   Report r;
   r.tier = j.at("tier").get<std::string>();
+  r.jobs = j.value("jobs", 1);
+  r.wall_seconds = j.value("wall_seconds", 0.0);
   for (const auto& jc : j.at("cases")) {
     CaseResult c;
     c.name = jc.at("name").get<std::string>();
@@ -127,6 +145,7 @@ Report read_json(const std::string& text) {
     c.summary = jc.value("summary", "");
     c.case_file = jc.value("case_file", "");
     c.error = jc.value("error", "");
+    c.threads = jc.value("threads", 0);
     for (const auto& jk : jc.at("checks")) {
       Check k;
       k.case_name = c.name;
@@ -135,10 +154,13 @@ Report read_json(const std::string& text) {
       k.reference = from_number(jk.at("reference"));
       k.tolerance = from_number(jk.at("tolerance"));
       const auto kind = jk.at("tolerance_kind").get<std::string>();
-      if (kind != "relative" && kind != "absolute") throw std::runtime_error("summary.json: bad tolerance_kind " + kind);
+      if (kind != "relative" && kind != "absolute")
+        throw std::runtime_error("summary.json: bad tolerance_kind " + kind);
       k.tolerance_kind = kind == "relative" ? ToleranceKind::relative : ToleranceKind::absolute;
       const auto cmp = jk.value("comparison", "within");
-      k.comparison = cmp == "at_least" ? Comparison::at_least : cmp == "at_most" ? Comparison::at_most : Comparison::within;
+      k.comparison = cmp == "at_least"  ? Comparison::at_least
+                     : cmp == "at_most" ? Comparison::at_most
+                                        : Comparison::within;
       k.unit = jk.at("unit").get<std::string>();
       k.source = jk.at("source").get<std::string>();
       k.passed = jk.at("passed").get<bool>();
@@ -146,8 +168,8 @@ Report read_json(const std::string& text) {
     }
     if (jc.contains("info"))
       for (const auto& ji : jc.at("info"))
-        c.infos.push_back({ji.at("name").get<std::string>(), from_number(ji.at("value")),
-                           ji.value("unit", ""), ji.value("note", "")});
+        c.infos.push_back({ji.at("name").get<std::string>(), from_number(ji.at("value")), ji.value("unit", ""),
+                           ji.value("note", "")});
     if (jc.contains("figures")) c.figures = jc.at("figures").get<std::vector<std::string>>();
     r.cases.push_back(std::move(c));
   }
@@ -157,6 +179,11 @@ Report read_json(const std::string& text) {
 std::string to_markdown(const Report& r) {
   std::string s = fmt::format("# sph-geo verification report\n\nTier: **{}** — {} passed, {} failed.\n\n", r.tier,
                               r.passed(), r.failed());
+  if (r.wall_seconds > 0.0)
+    s += fmt::format(
+        "Wall time {:.1f} s, {} case(s) at a time; each case's wall time below was measured beside the "
+        "others running then.\n\n",
+        r.wall_seconds, r.jobs);
   s += "| case | checks | failed | wall time [s] | page |\n|---|---|---|---|---|\n";
   for (const auto& c : r.cases) {
     int f = 0;
@@ -174,8 +201,9 @@ std::string to_markdown(const Report& r) {
 }
 
 std::string case_page(const CaseResult& c) {
-  std::string s = fmt::format("# {}\n\n{}\n\nCase file: `{}` — wall time {:.2f} s\n\n", c.name, c.summary, c.case_file,
-                              c.wall_seconds);
+  std::string s =
+      fmt::format("# {}\n\n{}\n\nCase file: `{}` — wall time {:.2f} s{}\n\n", c.name, c.summary, c.case_file,
+                  c.wall_seconds, c.threads > 0 ? fmt::format(" on {} thread(s)", c.threads) : "");
   if (!c.error.empty()) s += fmt::format("**The case could not run:** {}\n\n", escape_md(c.error));
   s += "## Checks\n\n" + check_table(c.checks, false);
   if (!c.infos.empty()) s += "\n## Information (no pass/fail)\n\n" + info_table(c.infos);
@@ -187,9 +215,10 @@ std::string case_page(const CaseResult& c) {
 }
 
 std::string to_junit(const Report& r) {
-  std::string s = fmt::format("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"sph-geo verify {}\" "
-                              "tests=\"{}\" failures=\"{}\">\n",
-                              escape_xml(r.tier), r.passed() + r.failed(), r.failed());
+  std::string s = fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"sph-geo verify {}\" "
+      "tests=\"{}\" failures=\"{}\">\n",
+      escape_xml(r.tier), r.passed() + r.failed(), r.failed());
   for (const auto& c : r.cases) {
     int f = 0;
     for (const auto& k : c.checks) f += k.passed ? 0 : 1;

@@ -4,10 +4,16 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <mutex>
+#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -19,6 +25,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// One line on stderr; whole lines, also when several cases run at once.
+void say(const std::string& line) {
+  static std::mutex m;
+  const std::lock_guard lock(m);
+  std::cerr << line << std::flush;
+}
+
 /// Progress on stderr, at most a few lines per second, so that long runs show they are alive.
 Progress make_progress(const std::string& name, bool quiet) {
   auto last = std::make_shared<std::chrono::steady_clock::time_point>();
@@ -27,8 +40,17 @@ Progress make_progress(const std::string& name, bool quiet) {
     const auto now = std::chrono::steady_clock::now();
     if (fraction < 1.0 && now - *last < std::chrono::milliseconds(500)) return;
     *last = now;
-    std::cerr << fmt::format("  [{}] {:5.1f}%  {}\n", name, 100.0 * fraction, message);
+    say(fmt::format("  [{}] {:5.1f}%  {}\n", name, 100.0 * fraction, message));
   };
+}
+
+/// The OpenMP threads of this thread's parallel regions (the default where OpenMP is off).
+int current_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
 }
 
 std::string shell_quote(const std::string& s) {
@@ -71,6 +93,7 @@ CaseResult run_one(const VerifyOptions& opt, const CaseInfo& info, const fs::pat
   ctx.out_dir = opt.report_dir / info.name;
   ctx.threads = opt.threads;
   ctx.progress = make_progress(info.name, opt.quiet);
+  res.threads = current_threads();
   const auto t0 = std::chrono::steady_clock::now();
   try {
     fs::remove_all(ctx.out_dir);
@@ -107,7 +130,39 @@ CaseResult run_one(const VerifyOptions& opt, const CaseInfo& info, const fs::pat
   return res;
 }
 
+/// Wall seconds per case of the report already in `dir` for `tier` (empty when there is none or it cannot be read).
+std::map<std::string, double> last_wall_times(const fs::path& dir, const std::string& tier) {
+  std::map<std::string, double> out;
+  try {
+    std::ifstream in(dir / "summary.json");
+    if (!in) return out;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const Report last = read_json(text);
+    if (last.tier != tier) return out;
+    for (const auto& c : last.cases)
+      if (c.error.empty() && c.wall_seconds > 0.0) out[c.name] = c.wall_seconds * std::max(1, c.threads);
+  } catch (const std::exception&) {
+    out.clear();  // only a hint for the order: a missing or malformed old report changes nothing else
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::size_t> start_order(const std::vector<std::string>& names, const std::map<std::string, double>& last) {
+  std::vector<std::size_t> order(names.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  auto time = [&](std::size_t k) {
+    const auto it = last.find(names[k]);
+    return it == last.end() ? -1.0 : it->second;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double ta = time(a), tb = time(b);
+    if ((ta < 0.0) != (tb < 0.0)) return ta < 0.0;  // unknown first
+    return ta > tb;
+  });
+  return order;
+}
 
 Report run_verification(const VerifyOptions& opt) {
 #ifdef _OPENMP
@@ -115,12 +170,15 @@ Report run_verification(const VerifyOptions& opt) {
 #endif
   if (opt.tier != "quick" && opt.tier != "full")
     throw std::invalid_argument("unknown tier '" + opt.tier + "'; valid tiers: quick, full");
+  if (opt.jobs < 1) throw std::invalid_argument(fmt::format("--jobs must be at least 1, got {}", opt.jobs));
+  const auto t0 = std::chrono::steady_clock::now();
   Report report;
   report.tier = opt.tier;
   if (opt.case_file) {
     const auto config = io::Config::load(*opt.case_file);
     const auto& info = find_case(config.string("case"));
     report.cases.push_back(run_one(opt, info, *opt.case_file));
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
   }
   std::vector<const CaseInfo*> selected;
@@ -128,10 +186,37 @@ Report run_verification(const VerifyOptions& opt) {
     for (const auto& c : registered_cases()) selected.push_back(&c);
   else
     for (const auto& n : opt.cases) selected.push_back(&find_case(n));
-  for (const auto* info : selected) {
-    if (!opt.quiet) std::cerr << fmt::format("case {} ({} tier)\n", info->name, opt.tier);
-    report.cases.push_back(run_one(opt, *info, opt.cases_dir / info->name / "case.toml"));
+  report.cases.resize(selected.size());
+  // `jobs` workers take the cases in order, each case on its share of the threads; the report keeps the order of
+  // `selected` whatever order they finish in. A case's numbers do not depend on its thread count.
+  const int jobs = std::min<int>(opt.jobs, std::max<int>(1, static_cast<int>(selected.size())));
+  const int threads_each = std::max(1, (opt.threads > 0 ? opt.threads : current_threads()) / jobs);
+  std::vector<std::string> names;
+  for (const auto* info : selected) names.push_back(info->name);
+  const auto order = jobs > 1 ? start_order(names, last_wall_times(opt.report_dir, opt.tier)) : start_order(names, {});
+  std::atomic<std::size_t> next{0};
+  auto worker = [&](bool own_threads) {
+#ifdef _OPENMP
+    if (own_threads) omp_set_num_threads(threads_each);
+#else
+    (void)own_threads;
+#endif
+    for (std::size_t n; (n = next++) < selected.size();) {
+      const std::size_t k = order[n];
+      const auto* info = selected[k];
+      if (!opt.quiet) say(fmt::format("case {} ({} tier)\n", info->name, opt.tier));
+      report.cases[k] = run_one(opt, *info, opt.cases_dir / info->name / "case.toml");
+    }
+  };
+  if (jobs == 1)
+    worker(false);
+  else {
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker, true);
+    for (auto& t : pool) t.join();
   }
+  report.jobs = jobs;
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }
 

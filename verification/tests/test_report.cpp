@@ -2,6 +2,7 @@
 #include "case.hpp"
 #include "check.hpp"
 #include "report.hpp"
+#include "runner.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -181,6 +182,9 @@ TEST(ReportJson, NaNMeasuredIsNullAndFails) {
 
 TEST(ReportJson, ReadJsonRoundTrip) {
   Report r = sample_report();
+  r.jobs = 2;
+  r.wall_seconds = 12.5;
+  r.cases[0].threads = 1;
   r.cases[1].error = "";
   CaseResult broken;
   broken.name = "broken";
@@ -192,6 +196,8 @@ TEST(ReportJson, ReadJsonRoundTrip) {
 
   const Report back = sph::verify::read_json(sph::verify::to_json(r));
   EXPECT_EQ(back.tier, r.tier);
+  EXPECT_EQ(back.jobs, 2);
+  EXPECT_EQ(back.wall_seconds, 12.5);
   EXPECT_EQ(back.passed(), r.passed());
   EXPECT_EQ(back.failed(), r.failed());
   ASSERT_EQ(back.cases.size(), r.cases.size());
@@ -202,6 +208,7 @@ TEST(ReportJson, ReadJsonRoundTrip) {
     EXPECT_EQ(b.case_file, a.case_file);
     EXPECT_EQ(b.wall_seconds, a.wall_seconds);
     EXPECT_EQ(b.error, a.error);
+    EXPECT_EQ(b.threads, a.threads);
     EXPECT_EQ(b.figures, a.figures);
     ASSERT_EQ(b.infos.size(), a.infos.size());
     for (std::size_t i = 0; i < a.infos.size(); ++i) {
@@ -504,6 +511,51 @@ TEST(Registry, CasesAreUniqueAndFindable) {
     EXPECT_THAT(std::string(e.what()), HasSubstr("no_such_case"));
     for (const auto& n : names) EXPECT_THAT(std::string(e.what()), HasSubstr(n));
   }
+}
+
+// Cases run two at a time give the same report as one at a time: the same cases in the same order with the same
+// numbers, each case on half the threads.
+TEST(Runner, JobsKeepTheOrderAndTheNumbers) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sph_jobs_test_" + std::to_string(::getpid()));
+  sph::verify::VerifyOptions opt;
+  opt.tier = "quick";
+  opt.cases = {"kernel_consistency", "approximation_convergence"};
+  opt.cases_dir = std::filesystem::path(SPH_SOURCE_DIR) / "verification" / "cases";
+  opt.figures = false;
+  opt.quiet = true;
+  opt.threads = 2;
+  opt.report_dir = dir / "one";
+  const Report one = sph::verify::run_verification(opt);
+  opt.jobs = 2;
+  opt.report_dir = dir / "two";
+  const Report two = sph::verify::run_verification(opt);
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(one.jobs, 1);
+  EXPECT_EQ(two.jobs, 2);
+  ASSERT_EQ(two.cases.size(), 2u);
+  ASSERT_EQ(one.cases.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(two.cases[c].name, opt.cases[c]);
+    EXPECT_EQ(one.cases[c].name, opt.cases[c]);
+    EXPECT_TRUE(two.cases[c].error.empty()) << two.cases[c].error;
+    EXPECT_EQ(two.cases[c].threads, 1);
+    ASSERT_EQ(two.cases[c].checks.size(), one.cases[c].checks.size());
+    EXPECT_FALSE(two.cases[c].checks.empty());
+    for (std::size_t k = 0; k < one.cases[c].checks.size(); ++k) {
+      EXPECT_EQ(two.cases[c].checks[k].name, one.cases[c].checks[k].name);
+      EXPECT_EQ(two.cases[c].checks[k].measured, one.cases[c].checks[k].measured) << two.cases[c].checks[k].name;
+    }
+  }
+  opt.jobs = 0;
+  EXPECT_THROW((void)sph::verify::run_verification(opt), std::invalid_argument);
+}
+
+TEST(Runner, StartOrderPutsUnknownThenLongestFirst) {
+  using sph::verify::start_order;
+  const std::vector<std::string> names{"a", "b", "c", "d", "e"};
+  EXPECT_EQ(start_order(names, {}), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(start_order(names, {{"a", 1.0}, {"b", 30.0}, {"d", 5.0}, {"e", 30.0}}),
+            (std::vector<std::size_t>{2, 1, 4, 3, 0}));  // c unknown; b and e tie and keep their order
 }
 
 }  // namespace
