@@ -1,5 +1,7 @@
 #include "consolidation.hpp"
 
+#include "gsl_errors.hpp"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
@@ -73,7 +75,7 @@ namespace {
 /// accepted only when the error estimate is below 1e-9 of `scale`.
 Real integrate(const std::function<Real(Real)>& g, Real a, Real b, Real scale) {
   if (!(b > a)) return 0.0;
-  gsl_set_error_handler_off();
+  verify::gsl_errors_as_status();
   gsl_integration_workspace* w = gsl_integration_workspace_alloc(1000);
   gsl_function F;
   F.function = [](double x, void* p) { return (*static_cast<const std::function<Real(Real)>*>(p))(x); };

@@ -1,6 +1,7 @@
 #include "runner.hpp"
 
 #include "case.hpp"
+#include "gsl_errors.hpp"
 
 #include <fmt/format.h>
 
@@ -154,7 +155,7 @@ std::vector<std::size_t> start_order(const std::vector<std::string>& names, cons
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   auto time = [&](std::size_t k) {
     const auto it = last.find(names[k]);
-    return it == last.end() ? -1.0 : it->second;
+    return it == last.end() || !(it->second >= 0.0) ? -1.0 : it->second;  // NaN: unknown
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const double ta = time(a), tb = time(b);
@@ -171,6 +172,7 @@ Report run_verification(const VerifyOptions& opt) {
   if (opt.tier != "quick" && opt.tier != "full")
     throw std::invalid_argument("unknown tier '" + opt.tier + "'; valid tiers: quick, full");
   if (opt.jobs < 1) throw std::invalid_argument(fmt::format("--jobs must be at least 1, got {}", opt.jobs));
+  gsl_errors_as_status();  // once, before any worker starts (harness/gsl_errors.hpp)
   const auto t0 = std::chrono::steady_clock::now();
   Report report;
   report.tier = opt.tier;
@@ -185,7 +187,12 @@ Report run_verification(const VerifyOptions& opt) {
   if (opt.cases.empty())
     for (const auto& c : registered_cases()) selected.push_back(&c);
   else
-    for (const auto& n : opt.cases) selected.push_back(&find_case(n));
+    for (const auto& n : opt.cases) {
+      if (std::find(opt.cases.begin(), opt.cases.end(), n) !=
+          opt.cases.begin() + static_cast<std::ptrdiff_t>(selected.size()))
+        throw std::invalid_argument(fmt::format("--case {} is given twice", n));
+      selected.push_back(&find_case(n));
+    }
   report.cases.resize(selected.size());
   // `jobs` workers take the cases in order, each case on its share of the threads; the report keeps the order of
   // `selected` whatever order they finish in. A case's numbers do not depend on its thread count.
@@ -205,9 +212,27 @@ Report run_verification(const VerifyOptions& opt) {
       const std::size_t k = order[n];
       const auto* info = selected[k];
       if (!opt.quiet) say(fmt::format("case {} ({} tier)\n", info->name, opt.tier));
-      report.cases[k] = run_one(opt, *info, opt.cases_dir / info->name / "case.toml");
+      try {
+        report.cases[k] = run_one(opt, *info, opt.cases_dir / info->name / "case.toml");
+      } catch (const std::exception& e) {  // run_one records a case's own errors; this is the report's (figures)
+        CaseResult res;
+        res.name = info->name;
+        res.summary = info->summary;
+        res.error = e.what();
+        CheckList checks(info->name);
+        checks.add("case ran", 0.0, 1.0, 0.0, ToleranceKind::absolute, "", "the case must set up and run");
+        res.checks = checks.checks();
+        report.cases[k] = std::move(res);
+      }
     }
   };
+#ifdef _OPENMP
+  if (jobs > 1 && omp_get_proc_bind() != omp_proc_bind_false)
+    say(
+        fmt::format("warning: OpenMP thread binding is on (OMP_PROC_BIND / OMP_PLACES / GOMP_CPU_AFFINITY); the {} "
+                    "cases run at once may then share one core: unset it for --jobs\n",
+                    jobs));
+#endif
   if (jobs == 1)
     worker(false);
   else {

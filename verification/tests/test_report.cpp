@@ -528,6 +528,16 @@ TEST(Runner, JobsKeepTheOrderAndTheNumbers) {
   const Report one = sph::verify::run_verification(opt);
   opt.jobs = 2;
   opt.report_dir = dir / "two";
+  // A previous report that times approximation_convergence as the longer case: the workers start it first, and the
+  // report must still list the cases in the order asked for.
+  std::filesystem::create_directories(opt.report_dir);
+  std::ofstream(opt.report_dir / "summary.json")
+      << R"({"tier": "quick", "passed": 0, "failed": 0, "cases": [)"
+      << R"({"name": "kernel_consistency", "wall_seconds": 0.1, "checks": []},)"
+      << R"({"name": "approximation_convergence", "wall_seconds": 50.0, "checks": []}]})";
+  ASSERT_EQ(sph::verify::start_order({"kernel_consistency", "approximation_convergence"},
+                                     {{"kernel_consistency", 0.1}, {"approximation_convergence", 50.0}}),
+            (std::vector<std::size_t>{1, 0}));
   const Report two = sph::verify::run_verification(opt);
   std::filesystem::remove_all(dir);
   EXPECT_EQ(one.jobs, 1);
@@ -539,6 +549,7 @@ TEST(Runner, JobsKeepTheOrderAndTheNumbers) {
     EXPECT_EQ(one.cases[c].name, opt.cases[c]);
     EXPECT_TRUE(two.cases[c].error.empty()) << two.cases[c].error;
     EXPECT_EQ(two.cases[c].threads, 1);
+    EXPECT_EQ(one.cases[c].threads, 2);
     ASSERT_EQ(two.cases[c].checks.size(), one.cases[c].checks.size());
     EXPECT_FALSE(two.cases[c].checks.empty());
     for (std::size_t k = 0; k < one.cases[c].checks.size(); ++k) {
@@ -548,6 +559,14 @@ TEST(Runner, JobsKeepTheOrderAndTheNumbers) {
   }
   opt.jobs = 0;
   EXPECT_THROW((void)sph::verify::run_verification(opt), std::invalid_argument);
+  opt.jobs = 2;  // a case named twice would run twice at once into the same folder
+  opt.cases = {"kernel_consistency", "kernel_consistency"};
+  try {
+    (void)sph::verify::run_verification(opt);
+    ADD_FAILURE() << "a case given twice was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("kernel_consistency"));
+  }
 }
 
 TEST(Runner, StartOrderPutsUnknownThenLongestFirst) {
@@ -556,6 +575,8 @@ TEST(Runner, StartOrderPutsUnknownThenLongestFirst) {
   EXPECT_EQ(start_order(names, {}), (std::vector<std::size_t>{0, 1, 2, 3, 4}));
   EXPECT_EQ(start_order(names, {{"a", 1.0}, {"b", 30.0}, {"d", 5.0}, {"e", 30.0}}),
             (std::vector<std::size_t>{2, 1, 4, 3, 0}));  // c unknown; b and e tie and keep their order
+  EXPECT_EQ(start_order(names, {{"a", 1.0}, {"b", std::nan("")}, {"e", 2.0}}),
+            (std::vector<std::size_t>{1, 2, 3, 4, 0}));  // b (NaN), c and d unknown, in their order; then e, a
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 /// for every kernel and dimension; plus what the paper's misprinted Eq. 4 integrates to.
 /// Every parameter and tolerance comes from case.toml; see reference/README.md for the references.
 #include "cases.hpp"
+#include "gsl_errors.hpp"
 #include "lattice_sums.hpp"
 #include "measurements.hpp"
 
@@ -124,7 +125,7 @@ class KernelConsistency final : public Case {
   }
 
   void run(const RunContext& ctx) override {
-    const GslErrorsAsStatus gsl_guard;
+    gsl_errors_as_status();  // GSL errors come back as status codes (harness/gsl_errors.hpp)
     std::ofstream prof(ctx.out_dir / "kernel_profiles.csv");
     prof << "kernel,dim,q,W_hD,dWdq_hD\n";
     const double steps = static_cast<double>(p_.kernels.size() * p_.dims.size());

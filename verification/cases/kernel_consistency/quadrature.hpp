@@ -34,18 +34,6 @@ struct QuadratureResult {
   double error = 0.0;  ///< GSL's estimate for the outermost level
 };
 
-/// Turns GSL's abort-on-error handler off for its lifetime (errors come back as status codes).
-class GslErrorsAsStatus {
- public:
-  GslErrorsAsStatus() : previous_(gsl_set_error_handler_off()) {}
-  ~GslErrorsAsStatus() { gsl_set_error_handler(previous_); }
-  GslErrorsAsStatus(const GslErrorsAsStatus&) = delete;
-  GslErrorsAsStatus& operator=(const GslErrorsAsStatus&) = delete;
-
- private:
-  gsl_error_handler_t* previous_;
-};
-
 class Workspace {
  public:
   explicit Workspace(std::size_t limit) : w_(gsl_integration_workspace_alloc(limit)), limit_(limit) {
