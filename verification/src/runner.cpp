@@ -83,6 +83,13 @@ std::vector<std::string> draw_figures(const VerifyOptions& opt, const std::strin
   return figs;
 }
 
+/// Records that a case could not set up, run or be reported: its error and one failed check.
+void failed(CaseResult& res, CheckList& checks, const std::exception& e) {
+  res.error = e.what();
+  checks.add("case ran", 0.0, 1.0, 0.0, ToleranceKind::absolute, "", "the case must set up and run");
+}
+
+/// Sets up, runs and evaluates one case; every error is recorded in the result, none is thrown.
 CaseResult run_one(const VerifyOptions& opt, const CaseInfo& info, const fs::path& case_file) {
   CaseResult res;
   res.name = info.name;
@@ -121,11 +128,16 @@ CaseResult run_one(const VerifyOptions& opt, const CaseInfo& info, const fs::pat
       c->evaluate(checks);
     }
   } catch (const std::exception& e) {
-    res.error = e.what();
-    checks.add("case ran", 0.0, 1.0, 0.0, ToleranceKind::absolute, "", "the case must set up and run");
+    failed(res, checks, e);
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (res.error.empty() && !opt.setup_only) res.figures = draw_figures(opt, info.name, ctx.out_dir, checks);
+  if (res.error.empty() && !opt.setup_only) {
+    try {
+      res.figures = draw_figures(opt, info.name, ctx.out_dir, checks);
+    } catch (const std::exception& e) {  // e.g. the case's folder gone: the case, not the whole run, fails
+      failed(res, checks, e);
+    }
+  }
   res.checks = checks.checks();
   res.infos = checks.infos();
   return res;
@@ -174,13 +186,14 @@ Report run_verification(const VerifyOptions& opt) {
   if (opt.jobs < 1) throw std::invalid_argument(fmt::format("--jobs must be at least 1, got {}", opt.jobs));
   gsl_errors_as_status();  // once, before any worker starts (harness/gsl_errors.hpp)
   const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   Report report;
   report.tier = opt.tier;
   if (opt.case_file) {
     const auto config = io::Config::load(*opt.case_file);
     const auto& info = find_case(config.string("case"));
     report.cases.push_back(run_one(opt, info, *opt.case_file));
-    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.wall_seconds = elapsed();
     return report;
   }
   std::vector<const CaseInfo*> selected;
@@ -200,7 +213,8 @@ Report run_verification(const VerifyOptions& opt) {
   const int threads_each = std::max(1, (opt.threads > 0 ? opt.threads : current_threads()) / jobs);
   std::vector<std::string> names;
   for (const auto* info : selected) names.push_back(info->name);
-  const auto order = jobs > 1 ? start_order(names, last_wall_times(opt.report_dir, opt.tier)) : start_order(names, {});
+  const auto order =
+      start_order(names, jobs > 1 ? last_wall_times(opt.report_dir, opt.tier) : std::map<std::string, double>{});
   std::atomic<std::size_t> next{0};
   auto worker = [&](bool own_threads) {
 #ifdef _OPENMP
@@ -212,18 +226,7 @@ Report run_verification(const VerifyOptions& opt) {
       const std::size_t k = order[n];
       const auto* info = selected[k];
       if (!opt.quiet) say(fmt::format("case {} ({} tier)\n", info->name, opt.tier));
-      try {
-        report.cases[k] = run_one(opt, *info, opt.cases_dir / info->name / "case.toml");
-      } catch (const std::exception& e) {  // run_one records a case's own errors; this is the report's (figures)
-        CaseResult res;
-        res.name = info->name;
-        res.summary = info->summary;
-        res.error = e.what();
-        CheckList checks(info->name);
-        checks.add("case ran", 0.0, 1.0, 0.0, ToleranceKind::absolute, "", "the case must set up and run");
-        res.checks = checks.checks();
-        report.cases[k] = std::move(res);
-      }
+      report.cases[k] = run_one(opt, *info, opt.cases_dir / info->name / "case.toml");
     }
   };
 #ifdef _OPENMP
@@ -241,7 +244,7 @@ Report run_verification(const VerifyOptions& opt) {
     for (auto& t : pool) t.join();
   }
   report.jobs = jobs;
-  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report.wall_seconds = elapsed();
   return report;
 }
 
