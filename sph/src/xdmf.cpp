@@ -1,5 +1,6 @@
 /// The XDMF 3 sidecar of a snapshot series (declared in sph/io/hdf5_io.hpp). Plain text: no HDF5 here.
 #include <sph/io/hdf5_io.hpp>
+#include <sph/io/xml.hpp>
 
 #include "atomic_file.hpp"
 
@@ -12,33 +13,6 @@ namespace sph::io {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 /// Path of `file` as the XDMF file (in `dir`) references it: relative where possible, '/'-separated.
 std::string reference_path(const fs::path& file, const fs::path& dir) {

@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include <sph/io/xml.hpp>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -54,29 +56,6 @@ std::string escape_md(std::string s) {
       out += ' ';
     else
       out += ch;
-  }
-  return out;
-}
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
   }
   return out;
 }
@@ -218,17 +197,19 @@ std::string to_junit(const Report& r) {
   std::string s = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"sph-geo verify {}\" "
       "tests=\"{}\" failures=\"{}\">\n",
-      escape_xml(r.tier), r.passed() + r.failed(), r.failed());
+      sph::io::xml_escape(r.tier), r.passed() + r.failed(), r.failed());
   for (const auto& c : r.cases) {
     int f = 0;
     for (const auto& k : c.checks) f += k.passed ? 0 : 1;
-    s += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" time=\"{:.3f}\">\n", escape_xml(c.name),
-                     c.checks.size(), f, c.wall_seconds);
+    s += fmt::format("  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" time=\"{:.3f}\">\n",
+                     sph::io::xml_escape(c.name), c.checks.size(), f, c.wall_seconds);
     for (const auto& k : c.checks) {
-      s += fmt::format("    <testcase classname=\"{}\" name=\"{}\">", escape_xml(c.name), escape_xml(k.name));
+      s += fmt::format("    <testcase classname=\"{}\" name=\"{}\">", sph::io::xml_escape(c.name),
+                       sph::io::xml_escape(k.name));
       if (!k.passed)
         s += fmt::format("<failure message=\"measured {} vs reference {} ({} {})\">{}</failure>", num(k.measured),
-                         num(k.reference), escape_xml(tolerance_text(k)), escape_xml(k.unit), escape_xml(k.source));
+                         num(k.reference), sph::io::xml_escape(tolerance_text(k)), sph::io::xml_escape(k.unit),
+                         sph::io::xml_escape(k.source));
       s += "</testcase>\n";
     }
     s += "  </testsuite>\n";
