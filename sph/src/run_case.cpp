@@ -88,7 +88,7 @@ std::int64_t run_dim(const fs::path& case_file, const RunOptions& opt) {
   const Real end = opt.end_time.value_or(scene.output.end_time);
 
   fs::create_directories(opt.out_dir / "snapshots");
-  std::vector<std::string> columns{"time", "step", "dt", "kinetic_energy"};
+  std::vector<std::string> columns{"time", "step", "dt", "kinetic_energy", "elastic_energy", "potential_energy"};
   for (const auto& b : sim.boundaries())
     if (b.record_force)
       for (int d = 0; d < Dim; ++d) columns.push_back(fmt::format("force_{}_{}", b.particles.name(), "xyz"[d]));
@@ -105,7 +105,12 @@ std::int64_t run_dim(const fs::path& case_file, const RunOptions& opt) {
 
   std::vector<Observer<Dim>> obs;
   obs.push_back({scene.output.series_every, [&](const Simulation<Dim>& s) {
-                   std::vector<double> row{s.time(), static_cast<double>(s.step_count()), s.dt(), s.kinetic_energy()};
+                   std::vector<double> row{s.time(),
+                                           static_cast<double>(s.step_count()),
+                                           s.dt(),
+                                           s.kinetic_energy(),
+                                           s.elastic_energy(),
+                                           s.potential_energy()};
                    for (const auto& b : s.boundaries())
                      if (b.record_force)
                        for (int d = 0; d < Dim; ++d) row.push_back(b.force[d]);

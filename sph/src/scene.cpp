@@ -208,6 +208,10 @@ Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<Kernel
     if (bc.has("soil_stress"))
       set.soil_stress = bc.choice("soil_stress", {"extrapolated", "mirrored"}) == "mirrored" ? WallStress::mirrored
                                                                                              : WallStress::extrapolated;
+    if (bc.has("soil_velocity"))
+      set.soil_velocity = bc.choice("soil_velocity", {"extrapolated", "mirrored"}) == "mirrored"
+                              ? WallVelocity::mirrored
+                              : WallVelocity::extrapolated;
     const auto walls = bc.tables("wall");
     if (walls.empty()) bc.fail("wall", "at least one [[boundary.wall]] is required");
     for (const auto& wc : walls) {

@@ -42,6 +42,37 @@ Index Simulation<Dim>::add_soil(SoilSet<Dim> set) {
 }
 
 template <int Dim>
+Real Simulation<Dim>::elastic_energy() const {
+  Real e = 0.0;
+  for (const auto& f : soils_) {
+    const auto& p = f.particles;
+    const auto [K, G] = std::visit(
+        [](const auto& m) {
+          return std::pair{m.bulk_modulus(), m.shear_modulus()};
+        },
+        f.material);
+    for (Index i = 0; i < p.size(); ++i) {
+      const Tensor3& s = p.stress[i];
+      const Real tr = s.trace();
+      const Tensor3 dev = s - (tr / 3.0) * Tensor3::Identity();
+      e += p.mass[i] / p.rho[i] * (tr * tr / (18.0 * K) + dev.squaredNorm() / (4.0 * G));
+    }
+  }
+  return e;
+}
+
+template <int Dim>
+Real Simulation<Dim>::potential_energy() const {
+  Real e = 0.0;
+  auto add = [&](const ParticleSet<Dim>& p) {
+    for (Index i = 0; i < p.size(); ++i) e -= p.mass[i] * gravity_.dot(p.x[i]);
+  };
+  for (const auto& f : fluids_) add(f.particles);
+  for (const auto& f : soils_) add(f.particles);
+  return e;
+}
+
+template <int Dim>
 Real Simulation<Dim>::max_speed() const {
   Real vmax = 0.0;
   auto fastest = [](const auto& p) { return max_over_particles(p.size(), [&](Index i) { return p.v[i].norm(); }); };
@@ -932,8 +963,11 @@ void Simulation<Dim>::soil_rates() {
                   const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
                   const Real Vw = w.mass[j] / w.rho[j];
                   drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
-                  // The wall takes the extrapolated velocity (no-slip or free-slip) in the velocity gradient.
-                  L.noalias() -= Vw * (vi - B.soil_vbc[static_cast<std::size_t>(j)]) * gradW.transpose();
+                  // The wall's no-slip or free-slip velocity, extrapolated or mirrored from v_i (WallVelocity).
+                  const Vec<Dim> vbc = B.soil_velocity == WallVelocity::mirrored
+                                           ? wall_velocity<Dim>(B, vi, w.normal[j])
+                                           : B.soil_vbc[static_cast<std::size_t>(j)];
+                  L.noalias() -= Vw * (vi - vbc) * gradW.transpose();
                   if constexpr (corrected) M.noalias() -= Vw * xij * gradW.transpose();
                 });
               }

@@ -4,6 +4,7 @@
 #include <sph/io/scene.hpp>
 #include <sph/scheme/for_each_pair.hpp>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -11,7 +12,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <random>
 #include <string>
+#include <tuple>
 
 namespace {
 
@@ -633,3 +636,145 @@ TEST(ParticleSet, SceneSetsCarryOnlyTheirFields) {
 }
 
 }  // namespace
+
+namespace {
+
+// A 0.2 x 0.2 m block of soil under a uniform stress off the isotropic one (I1 = -150 kPa, sqrt(J2) = 27.25 kPa),
+// either periodic in both axes or periodic in x on a no-slip base; `material` is the [soil.material] body.
+std::string energy_block(const std::string& material, bool on_a_wall, const std::string& gravity = "0.0") {
+  std::string text = R"(
+dimension = 2
+gravity = [0.0, GRAVITY]
+[kernel]
+name = "cubic_spline"
+h_over_dx = 1.2
+[domain]
+lo = [0.0, LO]
+hi = [0.2, 0.2]
+periodic = [true, PERIODIC_Y]
+[time]
+dt = 1e-5
+adaptive = false
+end = 1.0
+cfl = 0.25
+viscous = 0.125
+body_force = 0.25
+[output]
+snapshot_every = 0.0
+checkpoint_every = 0.0
+series_every = 0.0
+[[soil]]
+name = "soil"
+rho0 = 1800.0
+alpha = 0.0
+beta = 0.0
+xsph = 0.0
+damping = 0.0
+initial_stress = [-77.25e3, -22.75e3, -50.0e3]
+[soil.material]
+MATERIAL
+[[soil.block]]
+box = [0.0, 0.0, 0.2, 0.2]
+)";
+  auto swap = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+  swap("GRAVITY", gravity);
+  swap("LO", on_a_wall ? "-0.05" : "0.0");
+  swap("hi = [0.2, 0.2]", on_a_wall ? "hi = [0.2, 0.25]" : "hi = [0.2, 0.2]");
+  swap("PERIODIC_Y", on_a_wall ? "false" : "true");
+  swap("MATERIAL", material);
+  if (on_a_wall)
+    text += R"([[boundary]]
+name = "base"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = false
+soil_stress = "mirrored"
+soil_velocity = "mirrored"
+[[boundary.wall]]
+box = [0.0, 0.0, 0.2, 0.0]
+pad = [0, 3, 0, 0]
+normal = [0.0, 1.0]
+[[boundary]]
+name = "lid"
+condition = "no_slip"
+velocity = [0.0, 0.0]
+record_force = false
+soil_stress = "mirrored"
+soil_velocity = "mirrored"
+[[boundary.wall]]
+box = [0.0, 0.2, 0.2, 0.2]
+pad = [0, 0, 0, 3]
+normal = [0.0, -1.0]
+)";
+  return text;
+}
+
+const char* kElastic = "model = \"linear_elastic\"\nE = 10.0e6\nnu = 0.3";
+// On the cone (sqrt(J2) = 3 alpha_phi p0 at a = 3 alpha_phi = 0.5445 for phi = 35 deg; the stress above has a =
+// 0.545): the first step returns it to the surface, and every later plastic step flows along it.
+const char* kAssociated =
+    "model = \"drucker_prager\"\nE = 10.0e6\nnu = 0.3\nphi = 35.0\nc = 0.0\npsi = 35.0\nfit = "
+    "\"plane_strain_associated\"";
+
+// Sets every soil particle moving at a random velocity of up to 1 mm/s per component (a fixed seed).
+void shake(sph::ParticleSet<2>& p) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  for (Index i = 0; i < p.size(); ++i) p.v[i] = sph::Vec<2>(u(rng), u(rng));
+}
+
+double total_energy(const Simulation<2>& s) { return s.kinetic_energy() + s.elastic_energy() + s.potential_energy(); }
+
+}  // namespace
+
+TEST(SoilSimulation, ElasticAndPotentialEnergiesOfAUniformBlock) {
+  // sigma : C^-1 : sigma / 2 = (tr sigma)^2 / (18 K) + s : s / (4 G) = 150 + 96.53 J/m^3 (K = 8.333 MPa, G = 3.846 MPa)
+  // over 0.04 m^2; the potential m_total g y_centroid = 1800 x 0.04 x 9.81 x 0.1 J/m.
+  const double K = 10.0e6 / (3.0 * (1.0 - 0.6)), G = 10.0e6 / 2.6;
+  const double s_s = 2.0 * 27.25e3 * 27.25e3;
+  auto sim = make(energy_block(kElastic, false, "-9.81"), 0.01);
+  EXPECT_NEAR(sim->elastic_energy(), 0.04 * (150.0e3 * 150.0e3 / (18.0 * K) + s_s / (4.0 * G)), 1e-9);
+  EXPECT_NEAR(sim->potential_energy(), 1800.0 * 0.04 * 9.81 * 0.1, 1e-9);
+  EXPECT_EQ(sim->kinetic_energy(), 0.0);
+}
+
+// The pair force sum_j m_j (sigma_i + sigma_j) / (rho_i rho_j) . grad_i W and the strain rate from L_i = sum_j V_j
+// (v_j - v_i) (x) grad_i W are conjugate: their kinetic and elastic power cancel pair by pair, so a free elastic
+// block without viscosity keeps its energy up to the time integration's error, and an associated cohesionless
+// Drucker-Prager block, whose plastic flow dissipates nothing (sigma : eps_p_dot = lambda_dot k_c = 0), gains none.
+// Walls with soil_stress and soil_velocity "mirrored" (WallVelocity) add no work of their own. Each block is set
+// moving at up to 1 mm/s (kinetic energy kin0 = 2.3e-5 J/m against 9.86 J/m of elastic energy) and run 2000 steps;
+// `rise` is the largest gain of the total over 200 steps. Measured: periodic elastic block, rise 0.001 kin0 and a
+// loss of 0.027 kin0 over the run; between two mirrored no-slip walls 0.039 kin0 and 0.044 kin0 (with the walls'
+// extrapolated stress and velocity instead, the rise is 0.41 kin0); the associated blocks never rise (they lose
+// 0.26 / 0.30 mJ/m, the first step's return to the cone and the plastic flow's scaling back).
+TEST(SoilSimulation, ConjugatePairTermsAndAMirroredWallCreateNoEnergy) {
+  struct Block {
+    const char* material;
+    bool between_walls;
+    double max_rise;  // / kin0
+  };
+  for (const auto& b : {Block{kElastic, false, 0.01}, Block{kElastic, true, 0.1}, Block{kAssociated, false, 1e-9},
+                        Block{kAssociated, true, 1e-9}}) {
+    auto sim = make(energy_block(b.material, b.between_walls), 0.01);
+    shake(sim->soils()[0].particles);
+    const double kin0 = sim->kinetic_energy();
+    sim->step();  // the associated block's return to the cone
+    const double first = total_energy(*sim);
+    double last = first, rise = 0.0;
+    for (int block = 0; block < 10; ++block) {
+      for (int s = 0; s < 200; ++s) sim->step();
+      const double e = total_energy(*sim);
+      rise = std::max(rise, e - last);
+      last = e;
+    }
+    const std::string what = fmt::format("{}, between walls {}", b.material, b.between_walls);
+    EXPECT_LE(rise, b.max_rise * kin0) << what;
+    EXPECT_LE(last, first) << what;                        // nothing gained over the run
+    EXPECT_LT(first - last, 0.1 * kin0 + 1e-3) << what;    // and little lost: no damping crept in
+    EXPECT_GT(sim->kinetic_energy(), 0.1 * kin0) << what;  // still moving
+  }
+  std::string bad = energy_block(kElastic, true);
+  bad.replace(bad.find("soil_velocity = \"mirrored\""), 26, "soil_velocity = \"sideways\"");
+  EXPECT_THROW(make(bad, 0.01), std::exception);
+}

@@ -4,7 +4,8 @@
 ///
 /// Output folder:
 ///   snapshots/step_<n>.h5, snapshots.xdmf     particle fields at every snapshot interval
-///   series.csv                               time, step, dt, kinetic energy, force on each recording set
+///   series.csv                               time, step, dt, kinetic, elastic and potential energy, force on
+///                                            each recording set
 ///   checkpoint.h5                            the latest checkpoint (replaced atomically)
 ///   checkpoint_failure.h5                    the last good state when the run stops on an invalid state
 /// The particle spacing is `dx` of the chosen tier table; the keys `case` and `[check]` belong to the
@@ -21,9 +22,9 @@ namespace sph::io {
 
 struct RunOptions {
   std::filesystem::path out_dir = "out";
-  std::string tier = "full";                         ///< which [tiers.*] table gives dx
-  std::optional<std::filesystem::path> restart;      ///< continue from this checkpoint
-  std::optional<double> end_time;                    ///< override [time] end (e.g. to stop early)
+  std::string tier = "full";                     ///< which [tiers.*] table gives dx
+  std::optional<std::filesystem::path> restart;  ///< continue from this checkpoint
+  std::optional<double> end_time;                ///< override [time] end (e.g. to stop early)
   bool quiet = false;
 };
 

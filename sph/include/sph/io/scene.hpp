@@ -28,8 +28,9 @@
 ///     [[soil.block]] box = [x0, y0, x1, y1]
 ///   [[boundary]] name, condition = "no_slip"|"free_slip", velocity = [vx, vy], record_force = false,
 ///                permeable = false (optional: water passes through; the boundary holds only the soil),
-///                soil_stress = "extrapolated"|"mirrored" (optional), one_sided = false (optional: each wall
-///                particle extrapolates only from the side its normal faces; for thin structures such as a
+///                soil_stress = "extrapolated"|"mirrored" (optional), soil_velocity = "extrapolated"|"mirrored"
+///                (optional; WallStress and WallVelocity in sph/scheme/simulation.hpp), one_sided = false (optional:
+///                each wall particle extrapolates only from the side its normal faces; for thin structures such as a
 ///                sheet pile with water on both faces)
 ///     [[boundary.wall]] box = [x0, y0, x1, y1], pad = [l0, b0, r0, t0] (layers of dx added on each side),
 ///                       normal = [nx, ny] (into the fluid)

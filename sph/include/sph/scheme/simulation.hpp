@@ -57,6 +57,20 @@ enum class WallCondition { no_slip, free_slip };
 ///   would otherwise show the stress of the loaded soil beneath to the unloaded soil beside it, and push it.
 enum class WallStress { extrapolated, mirrored };
 
+/// The velocity a wall particle shows a soil particle in the soil's velocity gradient (its strain rate).
+/// - `extrapolated`: the no-slip or free-slip velocity made from the Shepard average of the soil around the wall
+///   particle (Adami et al. 2012, Eq. 23; the default).
+/// - `mirrored`: made from the soil particle's own velocity in each pair: 2 v_wall - v_i (no-slip) or v_i with its
+///   normal part relative to the wall reversed (free-slip). With `soil_stress = "mirrored"` as well, a no-slip wall
+///   pair then does exactly the work v_wall . f on the soil, as a rigid wall should: the pair's force on i,
+///   V_i V_w (sigma_i + sigma_w) . grad W, and the pair's term in i's stress power, V_i sigma_i : V_w (v_w - v_i) (x)
+///   grad W, cancel for a wall at rest when sigma_w = sigma_i and v_w = -v_i. With a wall's Shepard-averaged
+///   velocity they leave sigma_i : (v_i - v_avg) (x) grad W, which the particle-scale velocity noise can make
+///   positive: energy from nowhere, which an associated cohesionless soil (no plastic dissipation) cannot shed
+///   (`bearing_capacity_sand`, NOTES.md). A free-slip pair is not exactly conservative either way (2 sigma_i :
+///   v_t (x) grad W remains, v_t the tangential velocity).
+enum class WallVelocity { extrapolated, mirrored };
+
 /// Raised when the state becomes invalid (NaN/Inf, a particle outside the domain, a time step above a
 /// stability limit during the run). The message names the set, particle, field, step and time.
 class SimulationError : public std::runtime_error {
@@ -145,6 +159,7 @@ struct BoundarySet {
   ParticleSet<Dim> particles;  ///< `normal` must point out of the wall into the fluid
   WallCondition condition = WallCondition::no_slip;
   WallStress soil_stress = WallStress::extrapolated;
+  WallVelocity soil_velocity = WallVelocity::extrapolated;
   Vec<Dim> velocity = Vec<Dim>::Zero();  ///< prescribed rigid velocity (zero for a fixed wall)
   bool record_force = false;
   /// Water passes through (a screen that holds only the soil, e.g. the porous plate under a permeameter sample).
@@ -229,7 +244,16 @@ class Simulation {
     initialised_ = true;
   }
 
+  /// Energies of the moving sets per unit depth in 2-D [J/m] (J in 3-D), for energy budgets: with no work done
+  /// by moving walls and no viscous or plastic dissipation their sum is constant, and every dissipation lowers it.
+  /// Kinetic: sum of m v^2 / 2 over fluids and soils.
   Real kinetic_energy() const;
+  /// Strain energy of the soil sets' stress, sum of V sigma : C^-1 : sigma / 2 with V = m / rho and C the set's
+  /// isotropic elasticity (K, G): (tr sigma)^2 / (18 K) + s : s / (4 G) per unit volume. Plane strain: the 3 x 3
+  /// stress with its sigma_zz is the whole stress, since eps_zz = 0. An initial (geostatic) stress counts too.
+  Real elastic_energy() const;
+  /// Gravitational potential energy of fluids and soils, -sum of m g . x (zero at the origin).
+  Real potential_energy() const;
   Real max_speed() const;
   /// Which particle is the fastest, where, and how fast (for error messages).
   std::string fastest_particle() const;
