@@ -205,13 +205,12 @@ Scene<Dim> build_scene(const Config& config, Real dx, const std::optional<Kernel
     set.record_force = bc.boolean("record_force");
     if (bc.has("permeable")) set.permeable = bc.boolean("permeable");
     if (bc.has("one_sided")) set.one_sided = bc.boolean("one_sided");
-    if (bc.has("soil_stress"))
-      set.soil_stress = bc.choice("soil_stress", {"extrapolated", "mirrored"}) == "mirrored" ? WallStress::mirrored
-                                                                                             : WallStress::extrapolated;
-    if (bc.has("soil_velocity"))
-      set.soil_velocity = bc.choice("soil_velocity", {"extrapolated", "mirrored"}) == "mirrored"
-                              ? WallVelocity::mirrored
-                              : WallVelocity::extrapolated;
+    // What the wall shows the soil (optional keys): is `key` "mirrored" rather than "extrapolated"?
+    auto mirrored = [&](const char* key) {
+      return bc.choice_or(key, {"extrapolated", "mirrored"}, "extrapolated") == "mirrored";
+    };
+    set.soil_stress = mirrored("soil_stress") ? WallStress::mirrored : WallStress::extrapolated;
+    set.soil_velocity = mirrored("soil_velocity") ? WallVelocity::mirrored : WallVelocity::extrapolated;
     const auto walls = bc.tables("wall");
     if (walls.empty()) bc.fail("wall", "at least one [[boundary.wall]] is required");
     for (const auto& wc : walls) {

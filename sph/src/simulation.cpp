@@ -52,10 +52,9 @@ Real Simulation<Dim>::elastic_energy() const {
         },
         f.material);
     for (Index i = 0; i < p.size(); ++i) {
-      const Tensor3& s = p.stress[i];
-      const Real tr = s.trace();
-      const Tensor3 dev = s - (tr / 3.0) * Tensor3::Identity();
-      e += p.mass[i] / p.rho[i] * (tr * tr / (18.0 * K) + dev.squaredNorm() / (4.0 * G));
+      const Real tr = p.stress[i].trace();
+      const Tensor3 s = deviator(p.stress[i]);
+      e += p.mass[i] / p.rho[i] * (tr * tr / (18.0 * K) + double_dot(s, s) / (4.0 * G));
     }
   }
   return e;
@@ -958,15 +957,15 @@ void Simulation<Dim>::soil_rates() {
                 const auto& B = boundaries_[b];
                 const auto& w = B.particles;
                 const auto& nl = sb_[a][b];
+                const bool mirror_velocity = B.soil_velocity == WallVelocity::mirrored;
                 for_each_neighbor(nl, i, [&](Index j) {
                   const Vec<Dim> xij = domain_.displacement(p.x[i], w.x[j]);
                   const Vec<Dim> gradW = xij * W.dWdr_over_r(xij.norm());
                   const Real Vw = w.mass[j] / w.rho[j];
                   drho += p.rho[i] * Vw * (vi - B.velocity).dot(gradW);
                   // The wall's no-slip or free-slip velocity, extrapolated or mirrored from v_i (WallVelocity).
-                  const Vec<Dim> vbc = B.soil_velocity == WallVelocity::mirrored
-                                           ? wall_velocity<Dim>(B, vi, w.normal[j])
-                                           : B.soil_vbc[static_cast<std::size_t>(j)];
+                  const Vec<Dim> vbc = mirror_velocity ? wall_velocity<Dim>(B, vi, w.normal[j])
+                                                       : B.soil_vbc[static_cast<std::size_t>(j)];
                   L.noalias() -= Vw * (vi - vbc) * gradW.transpose();
                   if constexpr (corrected) M.noalias() -= Vw * xij * gradW.transpose();
                 });

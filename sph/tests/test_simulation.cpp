@@ -639,73 +639,26 @@ TEST(ParticleSet, SceneSetsCarryOnlyTheirFields) {
 
 namespace {
 
-// A 0.2 x 0.2 m block of soil under a uniform stress off the isotropic one (I1 = -150 kPa, sqrt(J2) = 27.25 kPa),
-// either periodic in both axes or periodic in x on a no-slip base; `material` is the [soil.material] body.
-std::string energy_block(const std::string& material, bool on_a_wall, const std::string& gravity = "0.0") {
-  std::string text = R"(
-dimension = 2
-gravity = [0.0, GRAVITY]
-[kernel]
-name = "cubic_spline"
-h_over_dx = 1.2
-[domain]
-lo = [0.0, LO]
-hi = [0.2, 0.2]
-periodic = [true, PERIODIC_Y]
-[time]
-dt = 1e-5
-adaptive = false
-end = 1.0
-cfl = 0.25
-viscous = 0.125
-body_force = 0.25
-[output]
-snapshot_every = 0.0
-checkpoint_every = 0.0
-series_every = 0.0
-[[soil]]
-name = "soil"
-rho0 = 1800.0
-alpha = 0.0
-beta = 0.0
-xsph = 0.0
-damping = 0.0
-initial_stress = [-77.25e3, -22.75e3, -50.0e3]
-[soil.material]
-MATERIAL
-[[soil.block]]
-box = [0.0, 0.0, 0.2, 0.2]
-)";
+// kShear's 0.2 x 0.2 m block of soil without viscosity, under a uniform stress off the isotropic one (I1 = -150 kPa,
+// sqrt(J2) = 27.25 kPa), either periodic in both axes (no walls) or between kShear's base and its plate held at rest,
+// both with mirrored stress and velocity; `material` is the [soil.material] body.
+std::string energy_block(const std::string& material, bool between_walls, const std::string& gravity = "0.0") {
+  std::string text = kShear;
   auto swap = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
-  swap("GRAVITY", gravity);
-  swap("LO", on_a_wall ? "-0.05" : "0.0");
-  swap("hi = [0.2, 0.2]", on_a_wall ? "hi = [0.2, 0.25]" : "hi = [0.2, 0.2]");
-  swap("PERIODIC_Y", on_a_wall ? "false" : "true");
-  swap("MATERIAL", material);
-  if (on_a_wall)
-    text += R"([[boundary]]
-name = "base"
-condition = "no_slip"
-velocity = [0.0, 0.0]
-record_force = false
-soil_stress = "mirrored"
-soil_velocity = "mirrored"
-[[boundary.wall]]
-box = [0.0, 0.0, 0.2, 0.0]
-pad = [0, 3, 0, 0]
-normal = [0.0, 1.0]
-[[boundary]]
-name = "lid"
-condition = "no_slip"
-velocity = [0.0, 0.0]
-record_force = false
-soil_stress = "mirrored"
-soil_velocity = "mirrored"
-[[boundary.wall]]
-box = [0.0, 0.2, 0.2, 0.2]
-pad = [0, 0, 0, 3]
-normal = [0.0, -1.0]
-)";
+  swap("gravity = [0.0, 0.0]", "gravity = [0.0, " + gravity + "]");
+  swap("alpha = 1.0\nbeta = 1.0", "alpha = 0.0\nbeta = 0.0");
+  swap("initial_stress = [-10.0e3, -10.0e3, -10.0e3]", "initial_stress = [-77.25e3, -22.75e3, -50.0e3]");
+  const auto m = text.find("model = ");
+  text = text.substr(0, m) + material + "\n" + text.substr(text.find("[[soil.block]]"));
+  if (!between_walls) {
+    swap("lo = [0.0, -0.05]\nhi = [0.2, 0.25]\nperiodic = [true, false]",
+         "lo = [0.0, 0.0]\nhi = [0.2, 0.2]\nperiodic = [true, true]");
+    return text.substr(0, text.find("[[boundary]]"));
+  }
+  swap("velocity = [1.0, 0.0]", "velocity = [0.0, 0.0]");
+  const std::string mirrored = "record_force = false\nsoil_stress = \"mirrored\"\nsoil_velocity = \"mirrored\"";
+  swap("record_force = false", mirrored);
+  swap("record_force = true", mirrored);
   return text;
 }
 
