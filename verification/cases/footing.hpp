@@ -40,7 +40,11 @@ inline Real n_gamma_vesic(Real phi_deg) { return 2.0 * (bearing_n_q(phi_deg) + 1
 struct Series {
   std::vector<Real> s, q;    ///< settlement [m] and footing pressure F_y / B [Pa]
   std::vector<Real> q_soil;  ///< mean -sigma_yy of the soil particles just below the footing (the paper's measure)
-  std::string stopped;       ///< the solver's message if the state became invalid before the end (empty: it did not)
+  /// Rise of the highest soil particle beside the footing (outside its width) above the soil's highest particle
+  /// when the push began [m]: the heave that a dilating soil builds beside the footing, a surcharge the exact
+  /// (small-deformation) collapse loads do not include.
+  std::vector<Real> heave;
+  std::string stopped;  ///< the solver's message if the state became invalid before the end (empty: it did not)
 
   Real settlement_reached() const { return s.empty() ? 0.0 : s.back(); }
 };
@@ -89,6 +93,20 @@ inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {
       ++n;
     }
   return n > 0 ? sum / n : std::nan("");
+}
+
+/// Highest soil particle outside the footing's width [m] (the footing moves vertically only).
+inline Real highest_beside(const Simulation<Dim>& s, Real dx) {
+  const auto& f = s.boundaries().back().particles;
+  Real x0 = 1e300, x1 = -1e300;
+  for (const auto& x : f.x) {
+    x0 = std::min(x0, x[0] - 0.5 * dx);
+    x1 = std::max(x1, x[0] + 0.5 * dx);
+  }
+  Real top = -1e300;
+  for (const auto& x : s.soils()[0].particles.x)
+    if (x[0] < x0 || x[0] > x1) top = std::max(top, x[1]);
+  return top;
 }
 
 /// Width spanned by the footing's bottom row of particles.
@@ -140,11 +158,14 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    const std::function<void(const ProgressInfo&)>& progress) {
   const Real V = -sim.boundaries().back().velocity[1];
   Series r;
+  Real surface = -1e300;  // the soil's highest particle when the push begins
+  for (const auto& x : sim.soils()[0].particles.x) surface = std::max(surface, x[1]);
   std::vector<Observer<Dim>> obs;
   obs.push_back({every, [&](const Simulation<Dim>& s) {
                    r.s.push_back(V * (s.time() - t0));
                    r.q.push_back(s.boundaries().back().force[1] / B);
                    r.q_soil.push_back(soil_pressure_below(s, dx));
+                   r.heave.push_back(highest_beside(s, dx) - surface);
                  }});
   bool written = snapshot_file.empty();
   auto snapshot = [&](const Simulation<Dim>& s, const char* when) {
@@ -179,9 +200,9 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
 inline void write_series(const std::filesystem::path& file, const Series& r, Real B, Real c_ref,
                          const std::string& header) {
   std::ofstream csv(file);
-  csv << "# " << header << fmt::format(", B = {} m\nsettlement_m,s_over_B,q_Pa,q_over_ref,q_soil_Pa\n", B);
+  csv << "# " << header << fmt::format(", B = {} m\nsettlement_m,s_over_B,q_Pa,q_over_ref,q_soil_Pa,heave_m\n", B);
   for (std::size_t j = 0; j < r.s.size(); ++j)
-    csv << fmt::format("{},{},{},{},{}\n", r.s[j], r.s[j] / B, r.q[j], r.q[j] / c_ref, r.q_soil[j]);
+    csv << fmt::format("{},{},{},{},{},{}\n", r.s[j], r.s[j] / B, r.q[j], r.q[j] / c_ref, r.q_soil[j], r.heave[j]);
 }
 
 }  // namespace sph::verify::footing

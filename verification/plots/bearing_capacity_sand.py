@@ -1,6 +1,6 @@
 """Figures of bearing_capacity_sand: footing pressure against settlement with the band of classical
-N_gamma solutions (paper Fig. 18), and the particles coloured by accumulated plastic shear strain
-(paper Fig. 17)."""
+N_gamma solutions (paper Fig. 18) and, below it, the heave of the soil beside the footing; and the particles
+coloured by accumulated plastic shear strain (paper Fig. 17)."""
 import glob
 import math
 import os
@@ -31,13 +31,17 @@ def main(out):
     files = sorted(glob.glob(os.path.join(out, "pressure_*.csv")), key=lambda p: int(p.split("_")[-1][:-4]))
     if not files:
         return
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, (ax, ax_h) = plt.subplots(2, 1, figsize=(7, 6.5), sharex=True, gridspec_kw={"height_ratios": [2.2, 1]})
     phi = None
     for path in files:
         head, d = rows(path)
         phi = field(head, "phi", "deg")
-        ax.plot([float(r["s_over_B"]) for r in d], [float(r["q_over_ref"]) for r in d], lw=1,
-                label=f"SPH, psi = {field(head, 'psi', 'deg'):g} deg, dx = {field(head, 'dx', 'm'):g} m")
+        B = field(head, "B", "m")
+        s = [float(r["s_over_B"]) for r in d]
+        label = f"SPH, psi = {field(head, 'psi', 'deg'):g} deg, dx = {field(head, 'dx', 'm'):g} m"
+        ax.plot(s, [float(r["q_over_ref"]) for r in d], lw=1, label=label)
+        if "heave_m" in d[0]:
+            ax_h.plot(s, [float(r["heave_m"]) / B for r in d], lw=1, label=label)
     values = textbook(phi)
     lo, hi = min(values.values()), max(values.values())
     ax.axhspan(lo, hi, color="tab:green", alpha=0.12, label="classical solutions")
@@ -48,10 +52,13 @@ def main(out):
         ax.text(0.151, label_y, f"{name}: {v:.2f}", fontsize=6, va="center")
     ax.axvspan(0.09, 0.11, color="gray", alpha=0.2, label="read q_u here")
     ax.set_xlim(0, 0.2)
-    ax.set_xlabel("settlement s / B")
     ax.set_ylabel(r"$q / (\frac{1}{2}\gamma B)$  (= $N_\gamma$ at failure)")
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title(f"strip footing on sand, phi = {phi:g} deg", fontsize=9)
+    ax_h.axvspan(0.09, 0.11, color="gray", alpha=0.2)
+    ax_h.set_xlabel("settlement s / B")
+    ax_h.set_ylabel("heave beside the footing / B", fontsize=8)
+    ax_h.legend(fontsize=6, loc="upper left")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "bearing_pressure.png"), dpi=120)
 

@@ -35,6 +35,7 @@ struct Run {
   Real psi = 0.0, dx = 0.0;
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Real geostatic_error = 0.0;      ///< relative L2 error of sigma_v against gamma d when the footing starts
+  Real heave = 0.0;                ///< highest soil beside the footing above the starting surface, in the window [m]
   Index particles = 0;
   std::string stopped;    ///< why the push stopped early (empty: it reached the end)
   Real stopped_at = 0.0;  ///< settlement reached [m]
@@ -90,6 +91,7 @@ class BearingCapacitySand final : public Case {
       chk.fail("settle_time", fmt::format("{} s leaves no time to push before [time] end = {} s", settle_time_,
                                           scene.output.end_time));
     gamma_ = sim.soils()[0].rho0 * sim.gravity().norm();
+    n_q_ = footing::bearing_n_q(base_.phi_deg);
   }
 
   void run(const RunContext& ctx) override {
@@ -131,6 +133,15 @@ class BearingCapacitySand final : public Case {
                   r.q_u / unit, "-",
                   fmt::format("1/2 gamma B = {:.1f} Pa; the soil's -sigma_yy just below the footing gives {:.2f}", unit,
                               r.q_u_soil / unit));
+      checks.info(fmt::format("surface heave beside the footing at s/B = {}-{}, psi = {} deg, dx = {} m", window_[0],
+                              window_[1], r.psi, r.dx),
+                  r.heave, "m",
+                  fmt::format("the highest soil particle outside the footing's width, above the highest one when the "
+                              "push began ({:.2f} B; the settlement is {:.2f} B). The exact N_gamma is the collapse "
+                              "load of the undeformed layer; a surcharge gamma h of this height over the whole "
+                              "mechanism would add 2 (h/B) N_q = {:.1f} to it (N_q = {:.1f}): an upper estimate of "
+                              "what the heave is worth",
+                              r.heave / B_, 0.5 * (window_[0] + window_[1]), 2.0 * r.heave / B_ * n_q_, n_q_));
     }
     const Real phi = base_.phi_deg;
     const struct {
@@ -231,6 +242,7 @@ class BearingCapacitySand final : public Case {
     r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
+    r.heave = footing::window_mean(series, series.heave, B_, window_);
     const Real unit = 0.5 * gamma_ * B_;  // q per unit N_gamma
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, unit,
                           header + fmt::format(", dx = {} m, q per unit N_gamma = {} Pa", r.dx, unit));
@@ -240,7 +252,7 @@ class BearingCapacitySand final : public Case {
   DruckerPragerParams base_;
   Real B_ = 0, H_ = 0, K0_ = 0, settle_time_ = 0, settle_damping_ = 0, push_damping_ = 0, tol_ = 0, geo_tol_ = 0,
        margin_ = 0;
-  Real snapshot_at_ = 0, gamma_ = 0;
+  Real snapshot_at_ = 0, gamma_ = 0, n_q_ = 0;
   int skip_layers_ = 0;
   std::vector<Real> window_;
   std::vector<Run> runs_, refinement_;
