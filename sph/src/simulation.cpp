@@ -367,6 +367,21 @@ inline Vec<Dim> normal_part(const Vec<Dim>& v, const Vec<Dim>& n) {
   return n.dot(v) * n;
 }
 
+/// The stress a wall particle shows soil particle i in their pair: the wall's extrapolated stress `sw`, or with
+/// `soil_stress = "mirrored"` the particle's own stress sigma_i (no-slip) or 2 n (x) n sigma_i - sigma_i (free-slip).
+/// The free-slip form makes sigma_i + sigma_w = 2 n (x) n sigma_i, so that the pair's force is normal to the wall (a
+/// frictionless wall carries no shear) and its work, 2 (v_i . n) n . sigma_i . grad W, cancels the pair's term in
+/// i's stress power with the mirrored free-slip velocity (WallVelocity), as sigma_w = sigma_i does for no-slip. The
+/// tensor is not symmetric: only the pair's sum is used.
+template <int Dim>
+inline Tensor3 soil_wall_stress(const BoundarySet<Dim>& wall, const Tensor3& si, const Tensor3& sw, const Vec<Dim>& n) {
+  if (wall.soil_stress == WallStress::extrapolated) return sw;
+  if (wall.condition == WallCondition::no_slip) return si;
+  Tensor3 nn = Tensor3::Zero();
+  nn.template topLeftCorner<Dim, Dim>() = n * n.transpose();
+  return 2.0 * nn * si - si;
+}
+
 /// The relative velocity a soil particle shows a wall in the artificial viscosity. A free-slip wall resists
 /// only the normal approach. A no-slip wall grips the soil: the artificial viscosity sees the whole velocity
 /// relative to the wall, because the stress alone cannot hold particles whose stress has been returned to
@@ -646,12 +661,11 @@ void Simulation<Dim>::boundary_forces() {
               const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
               const Real c = F.sound_speed();
               const auto& nl = bs_[b][s];
-              const bool mirrored = B.soil_stress == WallStress::mirrored;
               for_each_neighbor(nl, j, [&](Index i) {
                 fw[static_cast<std::size_t>(j)] -=
                     p.mass[i] * soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]),
                                                 p.rho[i] * w.mass[j] / w.rho[j], p.rho[i], p.rho[i], p.stress[i],
-                                                mirrored ? p.stress[i] : w.stress[j],
+                                                soil_wall_stress<Dim>(B, p.stress[i], w.stress[j], w.normal[j]),
                                                 soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), c, av);
               });
             }
@@ -851,11 +865,11 @@ void Simulation<Dim>::soil_forces() {
               const auto& B = boundaries_[b];
               const auto& w = B.particles;
               const auto& nl = sb_[a][b];
-              const bool mirrored = B.soil_stress == WallStress::mirrored;
               for_each_neighbor(nl, i, [&](Index j) {
                 // A boundary particle stands for its volume m_w / rho_w of the solid, at the solid's density.
                 acc += soil_force<Dim>(W, domain_.displacement(p.x[i], w.x[j]), p.rho[i] * w.mass[j] / w.rho[j],
-                                       p.rho[i], p.rho[i], p.stress[i], mirrored ? p.stress[i] : w.stress[j],
+                                       p.rho[i], p.rho[i], p.stress[i],
+                                       soil_wall_stress<Dim>(B, p.stress[i], w.stress[j], w.normal[j]),
                                        soil_wall_velocity<Dim>(B, p.v[i], w.normal[j]), ci, av);
               });
             }

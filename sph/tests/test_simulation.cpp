@@ -641,10 +641,13 @@ namespace {
 
 // kShear's 0.2 x 0.2 m block of soil without viscosity, under a uniform stress off the isotropic one (I1 = -150 kPa,
 // sqrt(J2) = 27.25 kPa), either periodic in both axes (no walls) or between kShear's base and its plate held at rest,
-// both with mirrored stress and velocity; `material` is the [soil.material] body.
-std::string energy_block(const std::string& material, bool between_walls, const std::string& gravity = "0.0") {
+// both with mirrored stress and velocity, no-slip or (`free_slip`) free-slip; `material` is the [soil.material] body.
+std::string energy_block(const std::string& material, bool between_walls, const std::string& gravity = "0.0",
+                         bool free_slip = false) {
   std::string text = kShear;
   auto swap = [&](const std::string& from, const std::string& to) { text.replace(text.find(from), from.size(), to); };
+  if (free_slip)
+    for (int k = 0; k < 2; ++k) swap("condition = \"no_slip\"", "condition = \"free_slip\"");
   swap("gravity = [0.0, 0.0]", "gravity = [0.0, " + gravity + "]");
   swap("alpha = 1.0\nbeta = 1.0", "alpha = 0.0\nbeta = 0.0");
   swap("initial_stress = [-10.0e3, -10.0e3, -10.0e3]", "initial_stress = [-77.25e3, -22.75e3, -50.0e3]");
@@ -699,17 +702,21 @@ TEST(SoilSimulation, ElasticAndPotentialEnergiesOfAUniformBlock) {
 // moving at up to 1 mm/s (kinetic energy kin0 = 2.3e-5 J/m against 9.86 J/m of elastic energy) and run 2000 steps;
 // `rise` is the largest gain of the total over 200 steps. Measured: periodic elastic block, rise 0.001 kin0 and a
 // loss of 0.027 kin0 over the run; between two mirrored no-slip walls 0.039 kin0 and 0.044 kin0 (with the walls'
-// extrapolated stress and velocity instead, the rise is 0.41 kin0); the associated blocks never rise (they lose
-// 0.26 / 0.30 mJ/m, the first step's return to the cone and the plastic flow's scaling back).
+// extrapolated stress and velocity instead, the rise is 0.41 kin0); between two mirrored free-slip walls 0.037 kin0
+// and 0.044 kin0 (with sigma_w = sigma_i there instead of the normal projection of soil_wall_stress, the block blows
+// up within 1000 steps: 214 m/s); the associated blocks never rise (they lose 0.26 / 0.30 mJ/m, the first step's
+// return to the cone and the plastic flow's scaling back).
 TEST(SoilSimulation, ConjugatePairTermsAndAMirroredWallCreateNoEnergy) {
   struct Block {
     const char* material;
     bool between_walls;
     double max_rise;  // / kin0
+    bool free_slip = false;
   };
-  for (const auto& b : {Block{kElastic, false, 0.01}, Block{kElastic, true, 0.1}, Block{kAssociated, false, 1e-9},
-                        Block{kAssociated, true, 1e-9}}) {
-    auto sim = make(energy_block(b.material, b.between_walls), 0.01);
+  for (const auto& b :
+       {Block{kElastic, false, 0.01}, Block{kElastic, true, 0.1}, Block{kAssociated, false, 1e-9},
+        Block{kAssociated, true, 1e-9}, Block{kElastic, true, 0.1, true}, Block{kAssociated, true, 1e-9, true}}) {
+    auto sim = make(energy_block(b.material, b.between_walls, "0.0", b.free_slip), 0.01);
     shake(sim->soils()[0].particles);
     const double kin0 = sim->kinetic_energy();
     sim->step();  // the associated block's return to the cone
@@ -721,7 +728,8 @@ TEST(SoilSimulation, ConjugatePairTermsAndAMirroredWallCreateNoEnergy) {
       rise = std::max(rise, e - last);
       last = e;
     }
-    const std::string what = fmt::format("{}, between walls {}", b.material, b.between_walls);
+    const std::string what =
+        fmt::format("{}, between walls {}, free-slip {}", b.material, b.between_walls, b.free_slip);
     EXPECT_LE(rise, b.max_rise * kin0) << what;
     EXPECT_LE(last, first) << what;                        // nothing gained over the run
     EXPECT_LT(first - last, 0.1 * kin0 + 1e-3) << what;    // and little lost: no damping crept in

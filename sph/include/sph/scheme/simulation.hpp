@@ -55,6 +55,8 @@ enum class WallCondition { no_slip, free_slip };
 /// - `mirrored`: the soil particle's own stress, sigma_w = sigma_i in each pair (the mirror/ghost idea of
 ///   Bui et al. 2008). For a rigid body with corners in a free surface (a footing): its corner particles
 ///   would otherwise show the stress of the loaded soil beneath to the unloaded soil beside it, and push it.
+///   Against a free-slip wall, sigma_w = 2 n (x) n sigma_i - sigma_i: the pair's force 2 n (n . sigma_i . grad W)
+///   is then normal to the wall, which carries no shear (see WallVelocity).
 enum class WallStress { extrapolated, mirrored };
 
 /// The velocity a wall particle shows a soil particle in the soil's velocity gradient (its strain rate).
@@ -67,8 +69,10 @@ enum class WallStress { extrapolated, mirrored };
 ///   grad W, cancel for a wall at rest when sigma_w = sigma_i and v_w = -v_i. With a wall's Shepard-averaged
 ///   velocity they leave sigma_i : (v_i - v_avg) (x) grad W, which the particle-scale velocity noise can make
 ///   positive: energy from nowhere, which an associated cohesionless soil (no plastic dissipation) cannot shed
-///   (`bearing_capacity_sand`, NOTES.md). A free-slip pair is not exactly conservative either way (2 sigma_i :
-///   v_t (x) grad W remains, v_t the tangential velocity).
+///   (`bearing_capacity_sand`, NOTES.md). A free-slip pair with `soil_stress = "mirrored"` shows the stress
+///   2 n (x) n sigma_i - sigma_i, so that its force is normal to the wall and the same cancellation holds (with
+///   sigma_w = sigma_i the pair's tangential force would do the work 2 v_t . sigma_i . grad W, v_t the tangential
+///   velocity: a shaken elastic block between two such walls blew up).
 enum class WallVelocity { extrapolated, mirrored };
 
 /// Raised when the state becomes invalid (NaN/Inf, a particle outside the domain, a time step above a
