@@ -75,15 +75,23 @@ inline std::vector<Real> read_window(const io::Config& chk) {
   return w;
 }
 
+/// The footing's extent: its base (the bottom row's lower face) and its width [x0, x1], from its particles' cells.
+struct Span {
+  Real base = 1e300, x0 = 1e300, x1 = -1e300;
+};
+inline Span footing_span(const Simulation<Dim>& s, Real dx) {
+  Span sp;
+  for (const auto& x : s.boundaries().back().particles.x) {
+    sp.base = std::min(sp.base, x[1] - 0.5 * dx);
+    sp.x0 = std::min(sp.x0, x[0] - 0.5 * dx);
+    sp.x1 = std::max(sp.x1, x[0] + 0.5 * dx);
+  }
+  return sp;
+}
+
 /// Mean -sigma_yy of the soil particles within one spacing below the footing's base and under its width.
 inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {
-  const auto& f = s.boundaries().back().particles;
-  Real base = 1e300, x0 = 1e300, x1 = -1e300;
-  for (const auto& x : f.x) {
-    base = std::min(base, x[1] - 0.5 * dx);
-    x0 = std::min(x0, x[0] - 0.5 * dx);
-    x1 = std::max(x1, x[0] + 0.5 * dx);
-  }
+  const auto [base, x0, x1] = footing_span(s, dx);
   const auto& p = s.soils()[0].particles;
   Real sum = 0.0;
   int n = 0;
@@ -97,15 +105,10 @@ inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {
 
 /// Highest soil particle outside the footing's width [m] (the footing moves vertically only).
 inline Real highest_beside(const Simulation<Dim>& s, Real dx) {
-  const auto& f = s.boundaries().back().particles;
-  Real x0 = 1e300, x1 = -1e300;
-  for (const auto& x : f.x) {
-    x0 = std::min(x0, x[0] - 0.5 * dx);
-    x1 = std::max(x1, x[0] + 0.5 * dx);
-  }
+  const Span f = footing_span(s, dx);
   Real top = -1e300;
   for (const auto& x : s.soils()[0].particles.x)
-    if (x[0] < x0 || x[0] > x1) top = std::max(top, x[1]);
+    if (x[0] < f.x0 || x[0] > f.x1) top = std::max(top, x[1]);
   return top;
 }
 
