@@ -1,7 +1,9 @@
 /// bearing_capacity_sand (paper §6.1, Table 5): a rigid rough strip footing pushed at a constant rate into a
-/// cohesionless Drucker-Prager sand under gravity, from a settled geostatic state. With associated flow the
-/// footing pressure at s/B = 0.10 is compared with 1/2 gamma B N_gamma for the exact rough-footing N_gamma
-/// (Martin 2005); the psi = 0 run and the textbook N_gamma values are reported beside it.
+/// cohesionless Drucker-Prager sand under gravity, from a settled geostatic state. The checked quantity is the
+/// collapse load of the undeformed layer with associated flow (small-deformation kinematics: the push reaches a
+/// plateau, read at s/B = 0.09-0.11) against 1/2 gamma B N_gamma for the exact rough-footing N_gamma (Martin
+/// 2005), the limit load of the same body; the large-deformation runs (psi = phi and psi = 0) and the textbook
+/// N_gamma values are reported beside it.
 #include "cases.hpp"
 #include "footing.hpp"
 
@@ -33,7 +35,8 @@ using footing::n_gamma_vesic;
 
 struct Run {
   Real psi = 0.0, dx = 0.0;
-  bool small = false;  ///< small-deformation kinematics ([[check.run]] kinematics = "small_deformation")
+  bool small = false;    ///< small-deformation kinematics ([[check.run]] kinematics = "small_deformation")
+  bool checked = false;  ///< associated flow with small deformation: the run compared with the exact N_gamma
   /// "psi = .. deg, dx = .. m", the run's name in the report's rows.
   std::string label() const {
     return fmt::format("psi = {} deg, dx = {} m{}", psi, dx, small ? ", small deformation" : "");
@@ -96,9 +99,19 @@ class BearingCapacitySand final : public Case {
     if (base_.phi_deg != kPhiOfTable)
       config.fail("soil", fmt::format("the exact and Terzaghi N_gamma held here are for phi = {} deg, not {} deg",
                                       kPhiOfTable, base_.phi_deg));
-    for (const auto& r : runs_)
-      if (r.psi > base_.phi_deg)
-        chk.fail("run", fmt::format("psi = {} deg exceeds phi = {} deg", r.psi, base_.phi_deg));
+    bool any_checked = false;
+    for (auto* runs : {&runs_, &refinement_})
+      for (auto& r : *runs) {
+        if (r.psi > base_.phi_deg)
+          chk.fail("run", fmt::format("psi = {} deg exceeds phi = {} deg", r.psi, base_.phi_deg));
+        r.checked = r.psi == base_.phi_deg && r.small;
+        any_checked = any_checked || r.checked;
+      }
+    if (!any_checked)
+      tier.fail("runs", fmt::format("none of the tier's runs is the checked one: a [[check.run]] with psi = phi = {} "
+                                    "deg and kinematics = \"small_deformation\" (the collapse load the exact "
+                                    "N_gamma is)",
+                                    base_.phi_deg));
     Real top = -1e300;
     for (const auto& x : sim.soils()[0].particles.x) top = std::max(top, x[1] + 0.5 * dx);
     if (std::abs(top - H_) > 1e-9)
@@ -131,9 +144,13 @@ class BearingCapacitySand final : public Case {
     for (const auto* rp : all()) {
       const Run& r = *rp;
       const std::string what = fmt::format("q_u at s/B = {}-{}, {}", window_[0], window_[1], r.label());
-      if (r.psi == base_.phi_deg && r.dx == runs_.front().dx && !r.small)
+      if (r.checked)
         checks.relative(what, r.q_u, unit * kExactRough, tol_, "Pa",
-                        src + " (REFERENCE.md: associated flow, within 15 %)");
+                        src +
+                            " (REFERENCE.md: associated flow, within 15 %). Read from the small-deformation run: "
+                            "the exact N_gamma is the collapse load of the undeformed layer, which that run's "
+                            "plateau is; under large deformation the associated sand dilates without bound and "
+                            "the curve has no collapse load (NOTES.md)");
       else
         checks.info(what, r.q_u, "Pa",
                     fmt::format("{:.3f} of the exact rough 1/2 gamma B N_gamma = {:.0f} Pa",
@@ -141,6 +158,11 @@ class BearingCapacitySand final : public Case {
                         (r.psi < base_.phi_deg ? "; psi < phi: the cone acts like Mohr-Coulomb with sin phi_eff = "
                                                  "3 alpha_phi and flows without dilating, so q_u is expected lower"
                                                : "") +
+                        (r.psi == base_.phi_deg && !r.small
+                             ? "; large deformation with associated flow: the sand dilates without bound (no "
+                               "critical state) and lifts the soil around the footing, so the curve keeps rising "
+                               "and q_u here is not a collapse load (the checked run is the small-deformation one)"
+                             : "") +
                         (r.small ? "; small deformation: no particle moves and densities stay put (the geometry of "
                                    "the limit theorems, for which the exact N_gamma holds), so the push reaches a "
                                    "plateau, the SPH collapse load of the undeformed layer"
