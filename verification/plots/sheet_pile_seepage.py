@@ -174,7 +174,8 @@ def onset(out, runs):
 
 def coupled(out, path, k):
     """The coupled run k: surface rise against time, the soil at the snapshot times (paper Fig. 20), and at the
-    end the soil coloured by plastic shear strain (Fig. 22) and the water's velocity (Fig. 21)."""
+    end the soil coloured by its net maximum shear strain (Fig. 22) and by its accumulated plastic shear strain, and
+    the water's velocity (Fig. 21)."""
     head, rows = table(path)
     tag = head.lstrip("# ").split(", dx")[0]
     dx = float(re.search(r"dx = ([0-9.eE+-]+) m", head).group(1))
@@ -220,11 +221,17 @@ def coupled(out, path, k):
         soil = [r for r in erows if r["set"] == "soil"]
         water = [r for r in erows if r["set"] == "water"]
         pile = [r for r in erows if r["set"] == "pile"]
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7))
+        fig, (a0, a1, a2) = plt.subplots(3, 1, figsize=(10, 10.5))
+        if "max_shear_strain" in soil[0]:
+            net = col(soil, "max_shear_strain")
+            sc = a0.scatter(col(soil, "x_m"), col(soil, "y_m"), s=8, c=net, cmap="magma_r", vmin=0,
+                            vmax=np.nanpercentile(net, 99), marker="s")
+            fig.colorbar(sc, ax=a0, label="net maximum shear strain (clipped at its 99th percentile)")
+        a0.set_title(tag + ": maximum shear strain of the net movement since the start (paper Fig. 22)", fontsize=10)
         sc = a1.scatter(col(soil, "x_m"), col(soil, "y_m"), s=8, c=col(soil, "plastic_strain"), cmap="magma_r",
                         vmin=0, marker="s")
         fig.colorbar(sc, ax=a1, label="accumulated plastic shear strain")
-        a1.set_title(tag + ": soil at the end (paper Fig. 22)", fontsize=10)
+        a1.set_title("accumulated plastic shear strain at the end", fontsize=10)
         wx, wy = col(water, "x_m"), col(water, "y_m")
         vx, vy = col(water, "vx_m_per_s"), col(water, "vy_m_per_s")
         v = np.hypot(vx, vy)
@@ -233,7 +240,7 @@ def coupled(out, path, k):
                        scale_units="xy", angles="xy", scale=1.0 / (0.8 * dx), width=0.0015)
         fig.colorbar(qv, ax=a2, label="log10 |v_w| [m/s]")
         a2.set_title("water velocity direction at the end (paper Fig. 21)", fontsize=10)
-        for ax in (a1, a2):
+        for ax in (a0, a1, a2):
             ax.scatter(col(pile, "x_m"), col(pile, "y_m"), s=5, c="k", marker="s")
             ax.set_aspect("equal")
             ax.set_xlim(0, 0.58)

@@ -7,6 +7,7 @@
 /// against heave at the paper's head.
 #include "cases.hpp"
 #include "convergence.hpp"
+#include "net_strain.hpp"
 #include "reservoir.hpp"
 #include "steady_seepage.hpp"
 
@@ -20,7 +21,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,6 +31,9 @@ namespace sph::verify {
 namespace {
 
 constexpr int Dim = 2;
+/// The net strain's fit reaches the neighbours within 1.5 dx at the start: the first ring of the soil's lattice
+/// (8 particles), so that it is as local as the lattice allows.
+constexpr Real kNetStrainReach = 1.5;
 
 struct Rect {
   Real x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -70,12 +73,18 @@ struct CoupledRun {
   Real head = 0;  ///< m
   CoupledKind kind = CoupledKind::heave;
   std::vector<HeaveSample> series{};
-  std::string stopped{};                  ///< the solver's message if the run stopped early
-  int recycled = 0;                       ///< water particles moved from the downstream surface to the upstream one
-  int added = 0;                          ///< free-water particles added upstream where the recycled ones fell short
-  Real strain_max = 0;                    ///< largest accumulated plastic shear strain at the end
-  Vec<Dim> strain_at = Vec<Dim>::Zero();  ///< centroid of the most-strained particles at the end
-  std::size_t strain_count = 0;           ///< how many particles that centroid is over
+  std::string stopped{};  ///< the solver's message if the run stopped early
+  int recycled = 0;       ///< water particles moved from the downstream surface to the upstream one
+  int added = 0;          ///< free-water particles added upstream where the recycled ones fell short
+  /// Where one strain measure concentrates at the end: its largest value and the centroid of the particles with
+  /// the largest values (the most-strained `strain_fraction` of the soil).
+  struct Concentration {
+    Real max = 0;
+    Vec<Dim> at = Vec<Dim>::Zero();
+    std::size_t count = 0;
+  };
+  Concentration plastic{};  ///< accumulated plastic shear strain (sums strain that was later undone)
+  Concentration net{};      ///< maximum shear strain of the net deformation since the start (harness/net_strain.hpp)
 };
 
 /// Mean of a quantity over the window [t0, t1] of a series.
@@ -260,7 +269,7 @@ class SheetPileSeepage final : public Case {
     obs.push_back({coupled_every_, [&](const Simulation<Dim>& sm) {
                      while (next_snapshot < snapshot_times_.size() &&
                             sm.time() >= snapshot_times_[next_snapshot] - 1e-9) {
-                       write_particles(ctx.out_dir / fmt::format("coupled_{}_t{:05.2f}.csv", k, sm.time()), sm);
+                       write_particles(ctx.out_dir / fmt::format("coupled_{}_t{:05.2f}.csv", k, sm.time()), sm, &x0);
                        ++next_snapshot;
                      }
                    }});
@@ -284,17 +293,11 @@ class SheetPileSeepage final : public Case {
     } catch (const SimulationError& e) {  // keep what was measured; the checks report the stop
       r.stopped = e.what();
       sim.restore_last_good();
-      write_particles(ctx.out_dir / fmt::format("coupled_{}_stopped.csv", k), sim);
+      write_particles(ctx.out_dir / fmt::format("coupled_{}_stopped.csv", k), sim, &x0);
     }
-    // Where the strain concentrates: the centroid of the most-strained fraction of the soil particles.
-    std::vector<Index> order(static_cast<std::size_t>(s.size()));
-    std::iota(order.begin(), order.end(), Index{0});
-    std::sort(order.begin(), order.end(), [&](Index a, Index b) { return s.plastic_strain[a] > s.plastic_strain[b]; });
-    const auto n_top = std::max<std::size_t>(1, static_cast<std::size_t>(strain_fraction_ * order.size()));
-    r.strain_max = s.plastic_strain[order.front()];
-    for (std::size_t m = 0; m < n_top; ++m) r.strain_at += s.x[order[m]] / static_cast<Real>(n_top);
-    r.strain_count = n_top;
-    write_particles(ctx.out_dir / fmt::format("coupled_{}_end.csv", k), sim);
+    r.plastic = concentration(s.x, s.plastic_strain);
+    r.net = concentration(s.x, max_shear_strain<Dim>(x0, s.x, kNetStrainReach * dx_));
+    write_particles(ctx.out_dir / fmt::format("coupled_{}_end.csv", k), sim, &x0);
     std::ofstream csv(ctx.out_dir / fmt::format("heave_{}.csv", k));
     csv << fmt::format(
         "# {}, dx = {} m, D = {} m\nt_s,rise_near_m,rise_far_m,rise_upstream_m,max_plastic_strain,head_m\n", tag, dx_,
@@ -559,14 +562,26 @@ class SheetPileSeepage final : public Case {
     }
     const auto [near_end, near_max] = near_rise(r);
     const Real tip_x = 0.5 * (pile_[0] + pile_[1]), tip_y = soil_.y1 - D_;
-    const Real tip_dist = std::hypot(r.strain_at[0] - tip_x, r.strain_at[1] - tip_y) / D_;
-    const std::string tip_name =
-        fmt::format("distance from the pile tip of the most-strained {:.0f} % of the soil (centroid) / D, {}",
-                    100.0 * strain_fraction_, tag);
-    const std::string tip_where = fmt::format(
-        "centroid of {} particles at ({:.3f}, {:.3f}) m, tip at ({:.3f}, {:.3f}) m; largest plastic shear "
-        "strain {:.3g}",
-        r.strain_count, r.strain_at[0], r.strain_at[1], tip_x, tip_y, r.strain_max);
+    auto tip_distance = [&](const CoupledRun::Concentration& c) {
+      return std::hypot(c.at[0] - tip_x, c.at[1] - tip_y) / D_;
+    };
+    auto tip_name = [&](const char* measure) {
+      return fmt::format("distance from the pile tip of the soil with the largest {} (centroid of {:.0f} %) / D, {}",
+                         measure, 100.0 * strain_fraction_, tag);
+    };
+    auto tip_where = [&](const CoupledRun::Concentration& c, const char* measure) {
+      return fmt::format("centroid of {} particles at ({:.3f}, {:.3f}) m, tip at ({:.3f}, {:.3f}) m; largest {} {:.3g}",
+                         c.count, c.at[0], c.at[1], tip_x, tip_y, measure, c.max);
+    };
+    const char* kNet = "net maximum shear strain";
+    const char* kPlastic = "accumulated plastic shear strain";
+    const std::string net_why = fmt::format(
+        "the paper's Fig. 22 measure, the maximum shear strain E_1 - E_2 of the particles' net movement since the "
+        "start (Green-Lagrange, fitted over the neighbours within {} dx at the start)",
+        kNetStrainReach);
+    const std::string plastic_why =
+        "the accumulated plastic shear strain sums every plastic increment, also of deformation since undone, so it "
+        "is reported, not checked (the check until 2026-12-20)";
     if (r.kind == CoupledKind::sweep) {  // reported: the onset of heave is bracketed in evaluate()
       checks.info(fmt::format("surface rise within D of the pile at the end / dx, {}", tag), near_end / dx_, "-",
                   fmt::format("head sweep: heaved if > {} dx, no heave if < {} dx over the run (the heave and "
@@ -574,18 +589,22 @@ class SheetPileSeepage final : public Case {
                               heave_min_, control_max_, stop));
       checks.info(fmt::format("largest surface rise within D of the pile over the run / dx, {}", tag), near_max / dx_,
                   "-", "head sweep");
-      checks.info(tip_name, tip_dist, "-", "head sweep; " + tip_where);
+      checks.info(tip_name(kNet), tip_distance(r.net), "-", "head sweep; " + tip_where(r.net, kNet));
+      checks.info(tip_name(kPlastic), tip_distance(r.plastic), "-", "head sweep; " + tip_where(r.plastic, kPlastic));
     } else if (r.kind == CoupledKind::heave) {
       auto& c = checks.at_least(
           fmt::format("surface rise within D of the pile at the end / dx, {}", tag), near_end / dx_, heave_min_, 0.0,
           "-", fmt::format("heave develops downstream: rise > {} dx (REFERENCE.md case 5); {}", heave_min_, stop));
       if (!r.stopped.empty()) c.passed = false;  // an early stop fails whatever was reached (said in the source)
       auto& tip = checks.at_most(
-          tip_name, tip_dist, 0.0, tip_distance_, "-",
-          fmt::format("the strain concentrates below the pile tip (paper Fig. 22; REFERENCE.md case 5): within {} D; ",
+          tip_name(kNet), tip_distance(r.net), 0.0, tip_distance_, "-",
+          fmt::format("the maximum shear strain concentrates below the pile tip (paper Fig. 22; REFERENCE.md case 5): "
+                      "within {} D; ",
                       tip_distance_) +
-              tip_where + "; " + stop);
+              net_why + "; " + tip_where(r.net, kNet) + "; " + stop);
       if (!r.stopped.empty()) tip.passed = false;
+      checks.info(tip_name(kPlastic), tip_distance(r.plastic), "-",
+                  plastic_why + "; " + tip_where(r.plastic, kPlastic));
     } else {
       auto& c =
           checks.at_most(fmt::format("largest surface rise within D of the pile over the run / dx, {}", tag),
@@ -748,26 +767,46 @@ class SheetPileSeepage final : public Case {
       }
   }
 
-  void write_particles(const std::filesystem::path& file, const Simulation<Dim>& sim) const {
+  /// Where `strain` (one value per soil particle at `x`; NaN where it could not be fitted) concentrates.
+  CoupledRun::Concentration concentration(const std::vector<Vec<Dim>>& x, const std::vector<Real>& strain) const {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < strain.size(); ++i)
+      if (std::isfinite(strain[i])) order.push_back(i);
+    CoupledRun::Concentration c;
+    if (order.empty()) return c;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return strain[a] > strain[b]; });
+    c.count = std::max<std::size_t>(1, static_cast<std::size_t>(strain_fraction_ * static_cast<Real>(strain.size())));
+    c.count = std::min(c.count, order.size());
+    c.max = strain[order.front()];
+    for (std::size_t m = 0; m < c.count; ++m) c.at += x[order[m]] / static_cast<Real>(c.count);
+    return c;
+  }
+
+  /// The particles as CSV; with `x0` (the soil's starting positions) the soil's net maximum shear strain too.
+  void write_particles(const std::filesystem::path& file, const Simulation<Dim>& sim,
+                       const std::vector<Vec<Dim>>* x0 = nullptr) const {
     const auto& F = sim.fluids()[0];
     const auto& w = F.particles;
     const Real up = level(w, soil_.x0, pile_[0]), down = level(w, pile_[1], soil_.x1);
     std::ofstream pc(file);
     pc << fmt::format("# particles at t = {} s; head = p / (rho_w g) + y - downstream level, h = {} m\n", sim.time(),
                       up - down)
-       << "set,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa,head_m,plastic_strain\n"
+       << "set,x_m,y_m,vx_m_per_s,vy_m_per_s,porosity,p_Pa,head_m,plastic_strain,max_shear_strain\n"
        << "# p: pore pressure of water particles, -sigma'_yy (effective) of soil particles\n";
     for (Index i = 0; i < w.size(); ++i)
-      pc << fmt::format("water,{},{},{},{},{},{},{},0\n", w.x[i][0], w.x[i][1], w.v[i][0], w.v[i][1], F.porosity_of(i),
-                        w.pressure[i], sph_head(sim, i, down));
+      pc << fmt::format("water,{},{},{},{},{},{},{},0,0\n", w.x[i][0], w.x[i][1], w.v[i][0], w.v[i][1],
+                        F.porosity_of(i), w.pressure[i], sph_head(sim, i, down));
     const auto& S = sim.soils()[0];
     const auto& s = S.particles;
+    const auto net = x0 ? max_shear_strain<Dim>(*x0, s.x, kNetStrainReach * dx_)
+                        : std::vector<Real>(static_cast<std::size_t>(s.size()), 0.0);
     for (Index i = 0; i < s.size(); ++i)
-      pc << fmt::format("soil,{},{},{},{},{},{},nan,{}\n", s.x[i][0], s.x[i][1], s.v[i][0], s.v[i][1],
-                        S.seepage.porosity_at(s.rho[i], S.rho0), -s.stress[i](1, 1), s.plastic_strain[i]);
+      pc << fmt::format("soil,{},{},{},{},{},{},nan,{},{}\n", s.x[i][0], s.x[i][1], s.v[i][0], s.v[i][1],
+                        S.seepage.porosity_at(s.rho[i], S.rho0), -s.stress[i](1, 1), s.plastic_strain[i],
+                        net[static_cast<std::size_t>(i)]);
     for (const auto& b : sim.boundaries())
       for (Index i = 0; i < b.particles.size(); ++i)
-        pc << fmt::format("{},{},{},0,0,0,{},nan,0\n", b.particles.name() == "pile" ? "pile" : "wall",
+        pc << fmt::format("{},{},{},0,0,0,{},nan,0,0\n", b.particles.name() == "pile" ? "pile" : "wall",
                           b.particles.x[i][0], b.particles.x[i][1], b.particles.pressure[i]);
   }
 
