@@ -7,9 +7,10 @@
 /// dx_j = F dX_j, over the neighbours within `radius` in the reference configuration (dX = X_j - X_i,
 /// dx = x_j - x_i): F = (sum dx dX^T)(sum dX dX^T)^-1. From it the Green-Lagrange strain E = (F^T F - I) / 2,
 /// exact for any homogeneous deformation including large rotations, and the maximum shear strain
-/// gamma_max = E_1 - E_min, the difference of the largest and smallest principal strains (in 2-D the in-plane
-/// diameter of Mohr's circle, (E_xx - E_yy)^2 + (2 E_xy)^2 under the root: the engineering shear strain 2 E_xy of
-/// a simple shear to first order). A particle with fewer than Dim non-collinear reference neighbours gets NaN.
+/// gamma_max = E_max - E_min, the difference of the largest and smallest principal strains (in 2-D E_1 - E_2, the
+/// in-plane diameter of Mohr's circle, (E_xx - E_yy)^2 + (2 E_xy)^2 under the root: the engineering shear strain
+/// 2 E_xy of a simple shear to first order). A particle whose reference neighbours' offsets do not span Dim
+/// dimensions gets NaN.
 #include <sph/neighbors/cell_list.hpp>
 
 #include <Eigen/Eigenvalues>

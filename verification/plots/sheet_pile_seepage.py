@@ -222,12 +222,15 @@ def coupled(out, path, k):
         water = [r for r in erows if r["set"] == "water"]
         pile = [r for r in erows if r["set"] == "pile"]
         fig, (a0, a1, a2) = plt.subplots(3, 1, figsize=(10, 10.5))
-        if "max_shear_strain" in soil[0]:
-            net = col(soil, "max_shear_strain")
+        net = col(soil, "max_shear_strain") if soil and "max_shear_strain" in soil[0] else np.array([])
+        if np.isfinite(net).any():
             sc = a0.scatter(col(soil, "x_m"), col(soil, "y_m"), s=8, c=net, cmap="magma_r", vmin=0,
                             vmax=np.nanpercentile(net, 99), marker="s")
             fig.colorbar(sc, ax=a0, label="net maximum shear strain (clipped at its 99th percentile)")
-        a0.set_title(tag + ": maximum shear strain of the net movement since the start (paper Fig. 22)", fontsize=10)
+            a0.set_title(tag + ": maximum shear strain of the net movement since the start (paper Fig. 22)",
+                         fontsize=10)
+        else:
+            a0.set_title(tag + ": no net maximum shear strain in this file", fontsize=10)
         sc = a1.scatter(col(soil, "x_m"), col(soil, "y_m"), s=8, c=col(soil, "plastic_strain"), cmap="magma_r",
                         vmin=0, marker="s")
         fig.colorbar(sc, ax=a1, label="accumulated plastic shear strain")

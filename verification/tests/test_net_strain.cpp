@@ -10,7 +10,6 @@
 
 namespace {
 
-using sph::Index;
 using sph::Real;
 using V2 = sph::Vec<2>;
 using V3 = sph::Vec<3>;
@@ -42,16 +41,17 @@ TEST(NetStrain, ARigidRotationAndTranslationIsNoStrain) {
   for (const Real v : sph::verify::max_shear_strain<2>(x0, x, 1.5 * dx)) EXPECT_NEAR(v, 0.0, 1e-12);
 }
 
-TEST(NetStrain, AUniaxialStretchIn3DIsTheDifferenceOfItsPrincipalStrains) {
-  const Real dx = 0.01, s = 1.2;
+TEST(NetStrain, AStretchIn3DIsTheDifferenceOfItsLargestAndSmallestPrincipalStrains) {
+  const Real dx = 0.01, s0 = 1.2, s1 = 1.0, s2 = 0.9;  // three distinct stretches: max - min, not max - middle
   std::vector<V3> x0, x;
   for (int k = 0; k < 4; ++k)
     for (int j = 0; j < 4; ++j)
       for (int i = 0; i < 4; ++i) {
         x0.emplace_back(i * dx, j * dx, k * dx);
-        x.emplace_back(s * i * dx, j * dx, k * dx);
+        x.emplace_back(s0 * i * dx, s1 * j * dx, s2 * k * dx);
       }
-  for (const Real v : sph::verify::max_shear_strain<3>(x0, x, 1.5 * dx)) EXPECT_NEAR(v, 0.5 * (s * s - 1.0), 1e-12);
+  for (const Real v : sph::verify::max_shear_strain<3>(x0, x, 1.5 * dx))
+    EXPECT_NEAR(v, 0.5 * (s0 * s0 - s2 * s2), 1e-12);
 }
 
 TEST(NetStrain, ALocalDisplacementStrainsOnlyTheNeighboursThatSeeIt) {

@@ -573,8 +573,8 @@ class SheetPileSeepage final : public Case {
       return fmt::format("centroid of {} particles at ({:.3f}, {:.3f}) m, tip at ({:.3f}, {:.3f}) m; largest {} {:.3g}",
                          c.count, c.at[0], c.at[1], tip_x, tip_y, measure, c.max);
     };
-    const char* kNet = "net maximum shear strain";
-    const char* kPlastic = "accumulated plastic shear strain";
+    constexpr const char* kNet = "net maximum shear strain";
+    constexpr const char* kPlastic = "accumulated plastic shear strain";
     const std::string net_why = fmt::format(
         "the paper's Fig. 22 measure, the maximum shear strain E_1 - E_2 of the particles' net movement since the "
         "start (Green-Lagrange, fitted over the neighbours within {} dx at the start)",
@@ -773,7 +773,11 @@ class SheetPileSeepage final : public Case {
     for (std::size_t i = 0; i < strain.size(); ++i)
       if (std::isfinite(strain[i])) order.push_back(i);
     CoupledRun::Concentration c;
-    if (order.empty()) return c;
+    if (order.empty()) {  // nothing could be fitted: say so rather than report a centroid at the origin
+      c.max = std::nan("");
+      c.at.setConstant(std::nan(""));
+      return c;
+    }
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return strain[a] > strain[b]; });
     c.count = std::max<std::size_t>(1, static_cast<std::size_t>(strain_fraction_ * static_cast<Real>(strain.size())));
     c.count = std::min(c.count, order.size());
