@@ -237,6 +237,9 @@ class SheetPileSeepage final : public Case {
     }
     sim.initialise();
     const auto x0 = s.x;
+    auto net_strain = [&](const std::vector<Vec<Dim>>& x) {
+      return max_shear_strain<Dim>(x0, x, kNetStrainReach * dx_);
+    };
     std::vector<Index> top;  // the soil's top particle row
     for (Index i = 0; i < s.size(); ++i)
       if (x0[i][1] > soil_.y1 - dx_) top.push_back(i);
@@ -269,7 +272,8 @@ class SheetPileSeepage final : public Case {
     obs.push_back({coupled_every_, [&](const Simulation<Dim>& sm) {
                      while (next_snapshot < snapshot_times_.size() &&
                             sm.time() >= snapshot_times_[next_snapshot] - 1e-9) {
-                       write_particles(ctx.out_dir / fmt::format("coupled_{}_t{:05.2f}.csv", k, sm.time()), sm, &x0);
+                       const auto net = net_strain(sm.soils()[0].particles.x);
+                       write_particles(ctx.out_dir / fmt::format("coupled_{}_t{:05.2f}.csv", k, sm.time()), sm, &net);
                        ++next_snapshot;
                      }
                    }});
@@ -293,11 +297,13 @@ class SheetPileSeepage final : public Case {
     } catch (const SimulationError& e) {  // keep what was measured; the checks report the stop
       r.stopped = e.what();
       sim.restore_last_good();
-      write_particles(ctx.out_dir / fmt::format("coupled_{}_stopped.csv", k), sim, &x0);
+      const auto net = net_strain(s.x);
+      write_particles(ctx.out_dir / fmt::format("coupled_{}_stopped.csv", k), sim, &net);
     }
     r.plastic = concentration(s.x, s.plastic_strain);
-    r.net = concentration(s.x, max_shear_strain<Dim>(x0, s.x, kNetStrainReach * dx_));
-    write_particles(ctx.out_dir / fmt::format("coupled_{}_end.csv", k), sim, &x0);
+    const auto net = net_strain(s.x);  // once for the check and the end snapshot
+    r.net = concentration(s.x, net);
+    write_particles(ctx.out_dir / fmt::format("coupled_{}_end.csv", k), sim, &net);
     std::ofstream csv(ctx.out_dir / fmt::format("heave_{}.csv", k));
     csv << fmt::format(
         "# {}, dx = {} m, D = {} m\nt_s,rise_near_m,rise_far_m,rise_upstream_m,max_plastic_strain,head_m\n", tag, dx_,
@@ -786,9 +792,9 @@ class SheetPileSeepage final : public Case {
     return c;
   }
 
-  /// The particles as CSV; with `x0` (the soil's starting positions) the soil's net maximum shear strain too.
+  /// The particles as CSV, with the soil's net maximum shear strain where the run has one (else 0).
   void write_particles(const std::filesystem::path& file, const Simulation<Dim>& sim,
-                       const std::vector<Vec<Dim>>* x0 = nullptr) const {
+                       const std::vector<Real>* net = nullptr) const {
     const auto& F = sim.fluids()[0];
     const auto& w = F.particles;
     const Real up = level(w, soil_.x0, pile_[0]), down = level(w, pile_[1], soil_.x1);
@@ -802,12 +808,10 @@ class SheetPileSeepage final : public Case {
                         F.porosity_of(i), w.pressure[i], sph_head(sim, i, down));
     const auto& S = sim.soils()[0];
     const auto& s = S.particles;
-    const auto net = x0 ? max_shear_strain<Dim>(*x0, s.x, kNetStrainReach * dx_)
-                        : std::vector<Real>(static_cast<std::size_t>(s.size()), 0.0);
     for (Index i = 0; i < s.size(); ++i)
       pc << fmt::format("soil,{},{},{},{},{},{},nan,{},{}\n", s.x[i][0], s.x[i][1], s.v[i][0], s.v[i][1],
                         S.seepage.porosity_at(s.rho[i], S.rho0), -s.stress[i](1, 1), s.plastic_strain[i],
-                        net[static_cast<std::size_t>(i)]);
+                        net ? (*net)[static_cast<std::size_t>(i)] : 0.0);
     for (const auto& b : sim.boundaries())
       for (Index i = 0; i < b.particles.size(); ++i)
         pc << fmt::format("{},{},{},0,0,0,{},nan,0,0\n", b.particles.name() == "pile" ? "pile" : "wall",
