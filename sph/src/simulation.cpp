@@ -271,7 +271,45 @@ void keep_pairs(NeighborList& nl, Keep&& keep) {
 }  // namespace
 
 template <int Dim>
+bool Simulation<Dim>::listed_positions_current() const {
+  if (listed_sizes_.empty() || listed_coupled_ != coupled_) return false;
+  std::size_t set = 0, at = 0;
+  bool same = true;
+  auto compare = [&](const auto& sets) {
+    for (const auto& f : sets) {
+      const auto& x = f.particles.x;
+      if (!same || set >= listed_sizes_.size() || listed_sizes_[set++] != f.particles.size()) {
+        same = false;
+        return;
+      }
+      same = std::equal(x.begin(), x.end(), listed_positions_.begin() + static_cast<std::ptrdiff_t>(at));
+      at += x.size();
+    }
+  };
+  compare(fluids_);
+  compare(soils_);
+  compare(boundaries_);
+  return same && set == listed_sizes_.size();
+}
+
+template <int Dim>
 void Simulation<Dim>::build_neighbors() {
+  if (time_control_.small_deformation && listed_positions_current()) return;
+  ++neighbor_builds_;
+  listed_positions_.clear();
+  listed_sizes_.clear();
+  if (time_control_.small_deformation) {
+    auto record = [&](const auto& sets) {
+      for (const auto& f : sets) {
+        listed_sizes_.push_back(f.particles.size());
+        listed_positions_.insert(listed_positions_.end(), f.particles.x.begin(), f.particles.x.end());
+      }
+    };
+    record(fluids_);
+    record(soils_);
+    record(boundaries_);
+    listed_coupled_ = coupled_;
+  }
   const Real radius = support_radius(kernel_);
   // The cell lists and neighbour lists are members: rebinning and refilling them reuses their storage.
   auto bin = [&](const auto& sets, std::vector<CellList<Dim>>& cells) {

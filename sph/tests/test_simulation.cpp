@@ -511,6 +511,26 @@ TEST(SoilSimulation, SmallDeformationMovesNothingButLoadsTheSoil) {
   EXPECT_GT(stress_change, 1.0) << "the soil should be sheared";
 }
 
+// Under small deformation the neighbour lists are built once and kept while no particle moves; a particle moved
+// from outside (as a case may do between steps) makes the next step build them again. Large deformation rebuilds
+// every step. (That kept lists change no number is shown by the sand's quick tier, bit-identical to rebuilt ones.)
+TEST(SoilSimulation, SmallDeformationKeepsTheNeighbourListsWhileNothingMoves) {
+  auto kept = make(kShear, 0.02);
+  kept->set_small_deformation(true);
+  for (int k = 0; k < 10; ++k) kept->step();
+  EXPECT_EQ(kept->neighbor_builds(), 1);
+  auto& x = kept->soils()[0].particles.x;
+  x[3][1] += 1e-3;  // still inside the layer
+  kept->step();
+  EXPECT_EQ(kept->neighbor_builds(), 2) << "a moved particle should make the lists be built again";
+  kept->step();
+  EXPECT_EQ(kept->neighbor_builds(), 2);
+
+  auto large = make(kShear, 0.02);
+  for (int k = 0; k < 5; ++k) large->step();
+  EXPECT_EQ(large->neighbor_builds(), 5);
+}
+
 // The reaction per soil particle (what a case splits a footing's force by) is the recorded force, pair by pair:
 // its sum over the soil equals the set's force to round-off, and only the particles within the kernel's reach of
 // the plate contribute.

@@ -212,6 +212,9 @@ class Simulation {
   /// Switch small-deformation kinematics (TimeControl::small_deformation) on or off, e.g. per run of a case.
   void set_small_deformation(bool on) { time_control_.small_deformation = on; }
   bool small_deformation() const { return time_control_.small_deformation; }
+  /// How many times the neighbour lists have been built (every step, except under small deformation, where a
+  /// build that finds no particle moved since the last one keeps the lists).
+  std::int64_t neighbor_builds() const { return neighbor_builds_; }
 
   Index add_fluid(FluidSet<Dim> set);
   Index add_boundary(BoundarySet<Dim> set);
@@ -295,6 +298,7 @@ class Simulation {
   void soil_rates();
   void validate_state() const;
   void build_neighbors();
+  bool listed_positions_current() const;  ///< small deformation: nothing has moved since the last build
 
   Domain<Dim> domain_;
   Kernel<Dim> kernel_;
@@ -330,6 +334,13 @@ class Simulation {
   std::vector<std::vector<Real>> soil_volume_;  ///< m / rho of each soil particle (scratch of soil_rates)
   // Cell lists of each set, rebinned every step.
   std::vector<CellList<Dim>> fluid_cells_, soil_cells_, boundary_cells_;
+  // Under small-deformation kinematics no particle moves, so the lists are built once: every set's positions at
+  // the last build (fluids, soils, boundaries in order) and whether it was coupled. A build that finds them all
+  // unchanged, to the bit, returns at once. Large-deformation runs keep this empty and rebuild every step.
+  std::vector<Vec<Dim>> listed_positions_;
+  std::vector<Index> listed_sizes_;
+  bool listed_coupled_ = false;
+  std::int64_t neighbor_builds_ = 0;
   // Neighbour lists, rebuilt every step: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
   std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
   // soil s <- soil, soil <- boundary, boundary <- soil.
