@@ -54,6 +54,11 @@ struct Series {
   /// elastic and gravitational energy. Artificial viscosity and plastic flow can only dissipate, so
   /// `energy_gain - work` should never rise above zero by more than the time integration's error.
   std::vector<Real> work, energy_gain;
+  /// How the soil under the footing moves with it (the exact mechanisms under a rough footing, Prandtl's and the
+  /// exact N_gamma's, carry a rigid wedge down with the footing): `core_velocity` is the mean downward velocity,
+  /// over the footing's, of the soil within B/4 of its axis and B/4 below its base (inside any such wedge: 1 in
+  /// those mechanisms); `base_slip` the mean |v - v_footing| / |v_footing| of the soil's first row under it (0).
+  std::vector<Real> core_velocity, base_slip;
   std::string stopped;  ///< the solver's message if the state became invalid before the end (empty: it did not)
 
   Real settlement_reached() const { return s.empty() ? 0.0 : s.back(); }
@@ -128,6 +133,31 @@ inline Real pressure_from_beside(const Simulation<Dim>& s, Real dx, Real B) {
   for (Index i = 0; i < p.size(); ++i)
     if (p.x[i][1] > base) f += rs[0][static_cast<std::size_t>(i)][1];
   return f / B;
+}
+
+/// The soil's motion under the footing (Series::core_velocity, Series::base_slip) as {core, slip}.
+inline std::pair<Real, Real> motion_under(const Simulation<Dim>& s, Real dx, Real B) {
+  const auto [base, x0, x1] = footing_span(s, dx);
+  const auto& foot = s.boundaries().back();
+  const Real V = foot.velocity.norm();
+  const Real xc = 0.5 * (x0 + x1);
+  const auto& p = s.soils()[0].particles;
+  Real core = 0.0, slip = 0.0;
+  int n_core = 0, n_slip = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    const auto& x = p.x[i];
+    if (x[1] >= base) continue;
+    if (std::abs(x[0] - xc) <= 0.25 * B && x[1] >= base - 0.25 * B) {
+      core += p.v[i].dot(foot.velocity);
+      ++n_core;
+    }
+    if (x[0] > x0 && x[0] < x1 && x[1] > base - dx) {
+      slip += (p.v[i] - foot.velocity).norm();
+      ++n_slip;
+    }
+  }
+  const Real nan = std::nan("");
+  return {n_core > 0 && V > 0.0 ? core / (n_core * V * V) : nan, n_slip > 0 && V > 0.0 ? slip / (n_slip * V) : nan};
 }
 
 /// Highest soil particle outside the footing's width [m] (the footing moves vertically only).
@@ -227,6 +257,9 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    r.heave.push_back(highest_beside(s, dx) - surface);
                    r.work.push_back(work);
                    r.energy_gain.push_back(energy(s) - energy0);
+                   const auto [core, slip] = motion_under(s, dx, B);
+                   r.core_velocity.push_back(core);
+                   r.base_slip.push_back(slip);
                  }});
   bool written = snapshot_file.empty();
   auto snapshot = [&](const Simulation<Dim>& s, const char* when) {

@@ -26,6 +26,7 @@ struct Run {
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Real q_u_beside = 0.0;           ///< the part of q_u from the soil above the footing's base (beside it)
   footing::Budget energy;          ///< up to the end of the read window
+  Real core_velocity = 0.0, base_slip = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
   Index particles = 0;
   std::string stopped;    ///< the solver's message if the push stopped early (empty: it reached the end)
   Real stopped_at = 0.0;  ///< settlement reached [m]
@@ -95,6 +96,16 @@ class BearingCapacityClay final : public Case {
                         (run.q_u - run.q_u_beside) / run.c));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
+        checks.info(fmt::format("soil under the footing moving with it, s/B = {}-{}, c = {} kPa, dx = {} m", window_[0],
+                                window_[1], run.c / 1e3, run.dx),
+                    run.core_velocity, "-",
+                    fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and "
+                                "B/4 below its base: 1 in Prandtl's rough-footing mechanism, whose rigid wedge moves "
+                                "with the footing. The first row under the footing slips past it at a mean |v - "
+                                "v_footing| = {:.2f} |v_footing| (0 for a rough footing)",
+                                run.base_slip));
+    for (const auto* r : {&runs_, &refinement_})
+      for (const auto& run : *r)
         checks.info(fmt::format("energy the footing's work left undissipated by s/B = {}, c = {} kPa, dx = {} m",
                                 window_[1], run.c / 1e3, run.dx),
                     run.energy.work > 0.0 ? run.energy.gain / run.energy.work : std::nan(""), "-",
@@ -159,6 +170,8 @@ class BearingCapacityClay final : public Case {
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
+    r.core_velocity = footing::window_mean(series, series.core_velocity, B_, window_);
+    r.base_slip = footing::window_mean(series, series.base_slip, B_, window_);
     r.energy = footing::energy_budget(series, window_[1] * B_);
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, r.c,
                           header + fmt::format(", dx = {} m", r.dx));

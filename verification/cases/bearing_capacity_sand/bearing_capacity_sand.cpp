@@ -46,6 +46,7 @@ struct Run {
   Real heave = 0.0;                ///< highest soil beside the footing above the starting surface, in the window [m]
   Real q_u_beside = 0.0;           ///< the part of q_u from the soil above the footing's base (beside it) [Pa]
   footing::Budget energy;          ///< up to the end of the read window
+  Real core_velocity = 0.0, base_slip = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
   Index particles = 0;
   std::string stopped;    ///< why the push stopped early (empty: it reached the end)
   Real stopped_at = 0.0;  ///< settlement reached [m]
@@ -173,6 +174,14 @@ class BearingCapacitySand final : public Case {
                   r.q_u / unit, "-",
                   fmt::format("1/2 gamma B = {:.1f} Pa; the soil's -sigma_yy just below the footing gives {:.2f}", unit,
                               r.q_u_soil / unit));
+      checks.info(
+          fmt::format("soil under the footing moving with it, s/B = {}-{}, {}", window_[0], window_[1], r.label()),
+          r.core_velocity, "-",
+          fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and B/4 "
+                      "below its base: 1 in the exact rough-footing mechanism, whose rigid wedge moves with the "
+                      "footing. The first row under the footing slips past it at a mean |v - v_footing| = "
+                      "{:.2f} |v_footing| (0 for a rough footing)",
+                      r.base_slip));
       if (!r.small) {  // with small deformation nothing moves: no heave, no soil beside the footing
         checks.info(
             fmt::format("surface heave beside the footing at s/B = {}-{}, {}", window_[0], window_[1], r.label()),
@@ -306,6 +315,8 @@ class BearingCapacitySand final : public Case {
     r.heave = footing::window_mean(series, series.heave, B_, window_);
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
     r.energy = footing::energy_budget(series, window_[1] * B_);
+    r.core_velocity = footing::window_mean(series, series.core_velocity, B_, window_);
+    r.base_slip = footing::window_mean(series, series.base_slip, B_, window_);
     const Real unit = 0.5 * gamma_ * B_;  // q per unit N_gamma
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, unit,
                           header + fmt::format(", dx = {} m, q per unit N_gamma = {} Pa", r.dx, unit));
