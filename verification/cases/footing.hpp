@@ -57,8 +57,9 @@ struct Series {
   /// How the soil under the footing moves with it (the exact mechanisms under a rough footing, Prandtl's and the
   /// exact N_gamma's, carry a rigid wedge down with the footing): `core_velocity` is the mean downward velocity,
   /// over the footing's, of the soil within B/4 of its axis and B/4 below its base (inside any such wedge: 1 in
-  /// those mechanisms); `base_slip` the mean |v - v_footing| / |v_footing| of the soil's first row under it (0).
-  std::vector<Real> core_velocity, base_slip;
+  /// those mechanisms); `base_stuck` the share of the soil's first row under it that moves with it, |v -
+  /// v_footing| < |v_footing| / 2 (1 in those mechanisms; the rest slips, squeezed out under the footing's edges).
+  std::vector<Real> core_velocity, base_stuck;
   std::string stopped;  ///< the solver's message if the state became invalid before the end (empty: it did not)
 
   Real settlement_reached() const { return s.empty() ? 0.0 : s.back(); }
@@ -135,15 +136,15 @@ inline Real pressure_from_beside(const Simulation<Dim>& s, Real dx, Real B) {
   return f / B;
 }
 
-/// The soil's motion under the footing (Series::core_velocity, Series::base_slip) as {core, slip}.
+/// The soil's motion under the footing (Series::core_velocity, Series::base_stuck) as {core, stuck}.
 inline std::pair<Real, Real> motion_under(const Simulation<Dim>& s, Real dx, Real B) {
   const auto [base, x0, x1] = footing_span(s, dx);
   const auto& foot = s.boundaries().back();
   const Real V = foot.velocity.norm();
   const Real xc = 0.5 * (x0 + x1);
   const auto& p = s.soils()[0].particles;
-  Real core = 0.0, slip = 0.0;
-  int n_core = 0, n_slip = 0;
+  Real core = 0.0;
+  int n_core = 0, n_row = 0, n_stuck = 0;
   for (Index i = 0; i < p.size(); ++i) {
     const auto& x = p.x[i];
     if (x[1] >= base) continue;
@@ -152,12 +153,13 @@ inline std::pair<Real, Real> motion_under(const Simulation<Dim>& s, Real dx, Rea
       ++n_core;
     }
     if (x[0] > x0 && x[0] < x1 && x[1] > base - dx) {
-      slip += (p.v[i] - foot.velocity).norm();
-      ++n_slip;
+      n_stuck += (p.v[i] - foot.velocity).norm() < 0.5 * V ? 1 : 0;
+      ++n_row;
     }
   }
   const Real nan = std::nan("");
-  return {n_core > 0 && V > 0.0 ? core / (n_core * V * V) : nan, n_slip > 0 && V > 0.0 ? slip / (n_slip * V) : nan};
+  return {n_core > 0 && V > 0.0 ? core / (n_core * V * V) : nan,
+          n_row > 0 && V > 0.0 ? static_cast<Real>(n_stuck) / n_row : nan};
 }
 
 /// Highest soil particle outside the footing's width [m] (the footing moves vertically only).
@@ -257,9 +259,9 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    r.heave.push_back(highest_beside(s, dx) - surface);
                    r.work.push_back(work);
                    r.energy_gain.push_back(energy(s) - energy0);
-                   const auto [core, slip] = motion_under(s, dx, B);
+                   const auto [core, stuck] = motion_under(s, dx, B);
                    r.core_velocity.push_back(core);
-                   r.base_slip.push_back(slip);
+                   r.base_stuck.push_back(stuck);
                  }});
   bool written = snapshot_file.empty();
   auto snapshot = [&](const Simulation<Dim>& s, const char* when) {

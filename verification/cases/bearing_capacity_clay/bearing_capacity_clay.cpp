@@ -26,7 +26,7 @@ struct Run {
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Real q_u_beside = 0.0;           ///< the part of q_u from the soil above the footing's base (beside it)
   footing::Budget energy;          ///< up to the end of the read window
-  Real core_velocity = 0.0, base_slip = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
+  Real core_velocity = 0.0, base_stuck = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
   Index particles = 0;
   std::string stopped;    ///< the solver's message if the push stopped early (empty: it reached the end)
   Real stopped_at = 0.0;  ///< settlement reached [m]
@@ -101,9 +101,9 @@ class BearingCapacityClay final : public Case {
                     run.core_velocity, "-",
                     fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and "
                                 "B/4 below its base: 1 in Prandtl's rough-footing mechanism, whose rigid wedge moves "
-                                "with the footing. The first row under the footing slips past it at a mean |v - "
-                                "v_footing| = {:.2f} |v_footing| (0 for a rough footing)",
-                                run.base_slip));
+                                "with the footing. Of the first row under the footing {:.0f} % moves with it (|v - "
+                                "v_footing| < |v_footing| / 2; 100 % in that mechanism)",
+                                100.0 * run.base_stuck));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
         checks.info(fmt::format("energy the footing's work left undissipated by s/B = {}, c = {} kPa, dx = {} m",
@@ -171,7 +171,7 @@ class BearingCapacityClay final : public Case {
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
     r.core_velocity = footing::window_mean(series, series.core_velocity, B_, window_);
-    r.base_slip = footing::window_mean(series, series.base_slip, B_, window_);
+    r.base_stuck = footing::window_mean(series, series.base_stuck, B_, window_);
     r.energy = footing::energy_budget(series, window_[1] * B_);
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, r.c,
                           header + fmt::format(", dx = {} m", r.dx));

@@ -46,7 +46,7 @@ struct Run {
   Real heave = 0.0;                ///< highest soil beside the footing above the starting surface, in the window [m]
   Real q_u_beside = 0.0;           ///< the part of q_u from the soil above the footing's base (beside it) [Pa]
   footing::Budget energy;          ///< up to the end of the read window
-  Real core_velocity = 0.0, base_slip = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
+  Real core_velocity = 0.0, base_stuck = 0.0;  ///< the soil's motion under the footing (footing::Series), in the window
   Index particles = 0;
   std::string stopped;    ///< why the push stopped early (empty: it reached the end)
   Real stopped_at = 0.0;  ///< settlement reached [m]
@@ -179,9 +179,9 @@ class BearingCapacitySand final : public Case {
           r.core_velocity, "-",
           fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and B/4 "
                       "below its base: 1 in the exact rough-footing mechanism, whose rigid wedge moves with the "
-                      "footing. The first row under the footing slips past it at a mean |v - v_footing| = "
-                      "{:.2f} |v_footing| (0 for a rough footing)",
-                      r.base_slip));
+                      "footing. Of the first row under the footing {:.0f} % moves with it (|v - v_footing| < "
+                      "|v_footing| / 2; 100 % in that mechanism); the rest is squeezed out under its edges",
+                      100.0 * r.base_stuck));
       if (!r.small) {  // with small deformation nothing moves: no heave, no soil beside the footing
         checks.info(
             fmt::format("surface heave beside the footing at s/B = {}-{}, {}", window_[0], window_[1], r.label()),
@@ -316,7 +316,7 @@ class BearingCapacitySand final : public Case {
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
     r.energy = footing::energy_budget(series, window_[1] * B_);
     r.core_velocity = footing::window_mean(series, series.core_velocity, B_, window_);
-    r.base_slip = footing::window_mean(series, series.base_slip, B_, window_);
+    r.base_stuck = footing::window_mean(series, series.base_stuck, B_, window_);
     const Real unit = 0.5 * gamma_ * B_;  // q per unit N_gamma
     footing::write_series(ctx.out_dir / fmt::format("pressure_{}.csv", k), series, B_, unit,
                           header + fmt::format(", dx = {} m, q per unit N_gamma = {} Pa", r.dx, unit));
