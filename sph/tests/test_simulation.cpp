@@ -511,24 +511,58 @@ TEST(SoilSimulation, SmallDeformationMovesNothingButLoadsTheSoil) {
   EXPECT_GT(stress_change, 1.0) << "the soil should be sheared";
 }
 
-// Under small deformation the neighbour lists are built once and kept while no particle moves; a particle moved
-// from outside (as a case may do between steps) makes the next step build them again. Large deformation rebuilds
-// every step. (That kept lists change no number is shown by the sand's quick tier, bit-identical to rebuilt ones.)
+// Under small deformation the neighbour lists are built once and kept while no particle moves; a soil or boundary
+// particle moved from outside (as a case may do between steps) makes the next step build them again. Large
+// deformation rebuilds every step.
 TEST(SoilSimulation, SmallDeformationKeepsTheNeighbourListsWhileNothingMoves) {
   auto kept = make(kShear, 0.02);
   kept->set_small_deformation(true);
   for (int k = 0; k < 10; ++k) kept->step();
   EXPECT_EQ(kept->neighbor_builds(), 1);
-  auto& x = kept->soils()[0].particles.x;
-  x[3][1] += 1e-3;  // still inside the layer
+  kept->soils()[0].particles.x[3][1] += 1e-3;  // still inside the layer
   kept->step();
-  EXPECT_EQ(kept->neighbor_builds(), 2) << "a moved particle should make the lists be built again";
+  EXPECT_EQ(kept->neighbor_builds(), 2) << "a moved soil particle should make the lists be built again";
   kept->step();
   EXPECT_EQ(kept->neighbor_builds(), 2);
+  kept->boundaries()[0].particles.x[0][0] += 1e-4;
+  kept->step();
+  EXPECT_EQ(kept->neighbor_builds(), 3) << "a moved boundary particle should make the lists be built again";
 
   auto large = make(kShear, 0.02);
   for (int k = 0; k < 5; ++k) large->step();
   EXPECT_EQ(large->neighbor_builds(), 5);
+}
+
+// Kept lists give the numbers of rebuilt ones: 10 small-deformation steps straight through (one build) against 5,
+// a checkpoint, and 5 more in a fresh simulation loaded from it (which builds its lists anew), to the bit.
+TEST(SoilSimulation, SmallDeformationWithKeptListsEqualsRebuiltListsBitForBit) {
+  const auto dir = std::filesystem::temp_directory_path() / "sph_test_small_def_lists";
+  std::filesystem::create_directories(dir);
+  const auto cp = dir / "checkpoint.h5";
+  auto straight = make(kShear, 0.02);
+  straight->set_small_deformation(true);
+  run_steps(*straight, 10);
+  ASSERT_EQ(straight->neighbor_builds(), 1);
+
+  auto first = make(kShear, 0.02);
+  first->set_small_deformation(true);
+  run_steps(*first, 5);
+  sph::io::save_checkpoint(cp, *first, kShear);
+  auto resumed = make(kShear, 0.02);
+  resumed->set_small_deformation(true);
+  sph::io::load_checkpoint(cp, *resumed, kShear);
+  run_steps(*resumed, 5);
+  ASSERT_EQ(resumed->step_count(), straight->step_count());
+  const auto& p = straight->soils()[0].particles;
+  const auto& q = resumed->soils()[0].particles;
+  EXPECT_TRUE(same_bits(p.v, q.v));
+  EXPECT_TRUE(same_bits(p.stress, q.stress));
+  EXPECT_TRUE(same_bits(p.plastic_strain, q.plastic_strain));
+  EXPECT_TRUE(same_bits(p.dvdt, q.dvdt));
+  double speed = 0.0;
+  for (const auto& v : p.v) speed = std::max(speed, v.norm());
+  EXPECT_GT(speed, 0.0) << "the plate should have set the soil moving";
+  std::filesystem::remove_all(dir);
 }
 
 // The reaction per soil particle (what a case splits a footing's force by) is the recorded force, pair by pair:

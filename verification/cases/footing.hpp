@@ -136,30 +136,40 @@ inline Real pressure_from_beside(const Simulation<Dim>& s, Real dx, Real B) {
   return f / B;
 }
 
-/// The soil's motion under the footing (Series::core_velocity, Series::base_stuck) as {core, stuck}.
-inline std::pair<Real, Real> motion_under(const Simulation<Dim>& s, Real dx, Real B) {
+/// The soil's motion under the footing (Series::core_velocity, Series::base_stuck), and how many particles each
+/// is over. The regions' edges fall on particle columns and rows at some spacings (B/4 = 1.75 dx at dx = 0.01 m
+/// is clear of them, 3.5 dx at 0.005 m is not): a particle within 1e-6 dx of an edge counts as inside the core and
+/// outside the first row, the footing's edges, so that both regions are symmetric about the axis whatever the
+/// rounding. NaN where a region is empty or the footing is at rest.
+struct MotionUnder {
+  Real core_velocity = 0.0, base_stuck = 0.0;
+  int core_particles = 0, row_particles = 0;
+};
+inline MotionUnder motion_under(const Simulation<Dim>& s, Real dx, Real B) {
   const auto [base, x0, x1] = footing_span(s, dx);
   const auto& foot = s.boundaries().back();
   const Real V = foot.velocity.norm();
-  const Real xc = 0.5 * (x0 + x1);
+  const Real xc = 0.5 * (x0 + x1), eps = 1e-6 * dx;
   const auto& p = s.soils()[0].particles;
+  MotionUnder m;
   Real core = 0.0;
-  int n_core = 0, n_row = 0, n_stuck = 0;
+  int stuck = 0;
   for (Index i = 0; i < p.size(); ++i) {
     const auto& x = p.x[i];
     if (x[1] >= base) continue;
-    if (std::abs(x[0] - xc) <= 0.25 * B && x[1] >= base - 0.25 * B) {
+    if (std::abs(x[0] - xc) <= 0.25 * B + eps && x[1] >= base - 0.25 * B - eps) {
       core += p.v[i].dot(foot.velocity);
-      ++n_core;
+      ++m.core_particles;
     }
-    if (x[0] > x0 && x[0] < x1 && x[1] > base - dx) {
-      n_stuck += (p.v[i] - foot.velocity).norm() < 0.5 * V ? 1 : 0;
-      ++n_row;
+    if (x[0] > x0 + eps && x[0] < x1 - eps && x[1] > base - dx) {
+      stuck += (p.v[i] - foot.velocity).norm() < 0.5 * V ? 1 : 0;
+      ++m.row_particles;
     }
   }
   const Real nan = std::nan("");
-  return {n_core > 0 && V > 0.0 ? core / (n_core * V * V) : nan,
-          n_row > 0 && V > 0.0 ? static_cast<Real>(n_stuck) / n_row : nan};
+  m.core_velocity = m.core_particles > 0 && V > 0.0 ? core / (m.core_particles * V * V) : nan;
+  m.base_stuck = m.row_particles > 0 && V > 0.0 ? static_cast<Real>(stuck) / m.row_particles : nan;
+  return m;
 }
 
 /// Highest soil particle outside the footing's width [m] (the footing moves vertically only).
@@ -259,9 +269,9 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    r.heave.push_back(highest_beside(s, dx) - surface);
                    r.work.push_back(work);
                    r.energy_gain.push_back(energy(s) - energy0);
-                   const auto [core, stuck] = motion_under(s, dx, B);
-                   r.core_velocity.push_back(core);
-                   r.base_stuck.push_back(stuck);
+                   const auto m = motion_under(s, dx, B);
+                   r.core_velocity.push_back(m.core_velocity);
+                   r.base_stuck.push_back(m.base_stuck);
                  }});
   bool written = snapshot_file.empty();
   auto snapshot = [&](const Simulation<Dim>& s, const char* when) {
@@ -300,11 +310,11 @@ inline void write_series(const std::filesystem::path& file, const Series& r, Rea
       << fmt::format(
              ", B = {} "
              "m\nsettlement_m,s_over_B,q_Pa,q_over_ref,q_soil_Pa,heave_m,q_beside_Pa,footing_work_J_m,energy_gain_J_"
-             "m\n",
+             "m,core_velocity,base_stuck\n",
              B);
   for (std::size_t j = 0; j < r.s.size(); ++j)
-    csv << fmt::format("{},{},{},{},{},{},{},{},{}\n", r.s[j], r.s[j] / B, r.q[j], r.q[j] / c_ref, r.q_soil[j],
-                       r.heave[j], r.q_beside[j], r.work[j], r.energy_gain[j]);
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.s[j], r.s[j] / B, r.q[j], r.q[j] / c_ref, r.q_soil[j],
+                       r.heave[j], r.q_beside[j], r.work[j], r.energy_gain[j], r.core_velocity[j], r.base_stuck[j]);
 }
 
 }  // namespace sph::verify::footing

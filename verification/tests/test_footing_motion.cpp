@@ -1,6 +1,7 @@
 // footing::motion_under, the footing cases' diagnostic of how the soil under a rough footing moves with it: on the
 // sand case's own scene, soil that moves with the footing gives a core velocity of 1 and no slip, soil at rest 0
-// and none of its first row stuck to the footing, and a first row sliding sideways is not stuck to it.
+// and none of its first row stuck to the footing, a first row sliding sideways at its edges is not stuck there,
+// and at dx = 0.005 m, where the core's edges fall on particle columns and a row, the core is still symmetric.
 #include "footing.hpp"
 
 #include <sph/io/case_file.hpp>
@@ -38,13 +39,13 @@ TEST(FootingMotion, SoilMovingWithTheFootingOrAtRest) {
   ASSERT_LT(v_footing[1], 0.0);
   auto& p = sim.soils()[0].particles;
   for (Index i = 0; i < p.size(); ++i) p.v[i] = v_footing;
-  auto [core, stuck] = footing::motion_under(sim, dx, B);
-  EXPECT_NEAR(core, 1.0, 1e-12);
-  EXPECT_EQ(stuck, 1.0);
+  auto m = footing::motion_under(sim, dx, B);
+  EXPECT_NEAR(m.core_velocity, 1.0, 1e-12);
+  EXPECT_EQ(m.base_stuck, 1.0);
   for (Index i = 0; i < p.size(); ++i) p.v[i].setZero();
-  std::tie(core, stuck) = footing::motion_under(sim, dx, B);
-  EXPECT_NEAR(core, 0.0, 1e-12);
-  EXPECT_EQ(stuck, 0.0);
+  m = footing::motion_under(sim, dx, B);
+  EXPECT_NEAR(m.core_velocity, 0.0, 1e-12);
+  EXPECT_EQ(m.base_stuck, 0.0);
 }
 
 TEST(FootingMotion, AFirstRowSlidingOutwardAtItsEdgesIsNotStuckThere) {
@@ -59,20 +60,31 @@ TEST(FootingMotion, AFirstRowSlidingOutwardAtItsEdgesIsNotStuckThere) {
   for (Index i = 0; i < p.size(); ++i) {
     p.v[i].setZero();
     if (p.x[i][1] > span.base - dx && p.x[i][0] > span.x0 && p.x[i][0] < span.x1) {
-      // moving down with the footing; the outer two on each side also slide away from its axis, at V and 0.4 V:
-      // |v - v_footing| = V (slipping) and 0.4 V (still counted as moving with it, below V / 2)
+      // moving down with the footing; the outer two on each side also slide away from its axis, at 0.6 V and 0.4 V:
+      // |v - v_footing| = 0.6 V (slipping) and 0.4 V (still counted as moving with it, below V / 2)
       const double off = std::abs(p.x[i][0] - xc);
-      const double slide = off > 0.02 ? 1.0 : off > 0.01 ? 0.4 : 0.0;
+      const double slide = off > 0.02 ? 0.6 : off > 0.01 ? 0.4 : 0.0;
       p.v[i] = Vec<2>(std::copysign(slide * V, p.x[i][0] - xc), -V);
       ++first_row;
     }
   }
   ASSERT_EQ(first_row, 6) << "the soil columns under a 7-particle footing (its edges fall on soil columns)";
-  const auto [core, stuck] = footing::motion_under(sim, dx, B);
-  EXPECT_NEAR(stuck, 4.0 / 6.0, 1e-12);  // the outer ones (x = 0.325, 0.375 m: 0.025 m off the axis) slip
+  const auto m = footing::motion_under(sim, dx, B);
+  EXPECT_EQ(m.row_particles, 6);
+  EXPECT_NEAR(m.base_stuck, 4.0 / 6.0, 1e-12);  // the outer ones (x = 0.325, 0.375 m: 0.025 m off the axis) slip
   // The core (within B/4 of the axis, B/4 deep: rows 0.195 and 0.185 at dx = 0.01 m) holds the first row's
   // 4 central particles, moving down at V, and 4 at rest below them.
-  EXPECT_NEAR(core, 0.5, 1e-12);
+  EXPECT_EQ(m.core_particles, 8);
+  EXPECT_NEAR(m.core_velocity, 0.5, 1e-12);
+}
+
+TEST(FootingMotion, TheRegionsAreSymmetricWhereTheirEdgesFallOnParticles) {
+  const double dx = 0.005, B = 0.07;  // B/4 = 3.5 dx: the core's edges fall on columns x = 0.3325, 0.3675 m
+  auto s = sand_scene(dx);
+  auto& sim = *s.scene.sim;
+  const auto m = footing::motion_under(sim, dx, B);
+  EXPECT_EQ(m.core_particles, 8 * 4) << "8 columns (x = 0.3325 ... 0.3675 m) by 4 rows (y = 0.1975 ... 0.1825 m)";
+  EXPECT_EQ(m.row_particles, 14) << "14 columns under the footing (its edges fall between columns here)";
 }
 
 }  // namespace

@@ -180,7 +180,7 @@ class BearingCapacitySand final : public Case {
           fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and B/4 "
                       "below its base: 1 in the exact rough-footing mechanism, whose rigid wedge moves with the "
                       "footing. Of the first row under the footing {:.0f} % moves with it (|v - v_footing| < "
-                      "|v_footing| / 2; 100 % in that mechanism); the rest is squeezed out under its edges",
+                      "|v_footing| / 2; 100 % in that mechanism)",
                       100.0 * r.base_stuck));
       if (!r.small) {  // with small deformation nothing moves: no heave, no soil beside the footing
         checks.info(

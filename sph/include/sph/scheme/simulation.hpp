@@ -212,8 +212,9 @@ class Simulation {
   /// Switch small-deformation kinematics (TimeControl::small_deformation) on or off, e.g. per run of a case.
   void set_small_deformation(bool on) { time_control_.small_deformation = on; }
   bool small_deformation() const { return time_control_.small_deformation; }
-  /// How many times the neighbour lists have been built (every step, except under small deformation, where a
-  /// build that finds no particle moved since the last one keeps the lists).
+  /// How many times the neighbour lists have been built: at every step (and, for a coupled scene, in initialise()
+  /// and saturate_pores()), except under small deformation, where a build that finds no particle moved since the
+  /// last one keeps the lists.
   std::int64_t neighbor_builds() const { return neighbor_builds_; }
 
   Index add_fluid(FluidSet<Dim> set);
@@ -332,16 +333,18 @@ class Simulation {
   void transfer_backup(bool save);  ///< the kept fields into the backup (save) or back
 
   std::vector<std::vector<Real>> soil_volume_;  ///< m / rho of each soil particle (scratch of soil_rates)
-  // Cell lists of each set, rebinned every step.
+  // Cell lists of each set, rebinned at every build.
   std::vector<CellList<Dim>> fluid_cells_, soil_cells_, boundary_cells_;
   // Under small-deformation kinematics no particle moves, so the lists are built once: every set's positions at
-  // the last build (fluids, soils, boundaries in order) and whether it was coupled. A build that finds them all
-  // unchanged, to the bit, returns at once. Large-deformation runs keep this empty and rebuild every step.
+  // the last build (fluids, soils, boundaries in order) and whether it was coupled. A build that finds the set
+  // sizes, the positions (compared with ==) and the coupling unchanged returns at once. What else the lists
+  // depend on (the boundaries' normals, `permeable` and `one_sided`, the domain, the kernel) is taken as fixed
+  // after initialise(). Large-deformation runs keep this empty and rebuild at every step.
   std::vector<Vec<Dim>> listed_positions_;
   std::vector<Index> listed_sizes_;
   bool listed_coupled_ = false;
   std::int64_t neighbor_builds_ = 0;
-  // Neighbour lists, rebuilt every step: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
+  // Neighbour lists, rebuilt at every build: fluid f <- fluid s, fluid f <- boundary b, boundary b <- fluid f.
   std::vector<std::vector<NeighborList>> ff_, fb_, bf_;
   // soil s <- soil, soil <- boundary, boundary <- soil.
   std::vector<std::vector<NeighborList>> ss_, sb_, bs_;
