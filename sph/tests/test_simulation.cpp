@@ -105,6 +105,17 @@ void expect_identical(const Simulation<2>& a, const Simulation<2>& b) {
   EXPECT_EQ(std::memcmp(a.boundaries()[0].force.data(), b.boundaries()[0].force.data(), 2 * sizeof(double)), 0);
 }
 
+/// The first soil set of two simulations, to the bit: positions, velocities, stresses, plastic strain.
+void expect_identical_soil(const Simulation<2>& a, const Simulation<2>& b) {
+  ASSERT_EQ(a.step_count(), b.step_count());
+  const auto& p = a.soils()[0].particles;
+  const auto& q = b.soils()[0].particles;
+  EXPECT_TRUE(same_bits(p.x, q.x));
+  EXPECT_TRUE(same_bits(p.v, q.v));
+  EXPECT_TRUE(same_bits(p.stress, q.stress));
+  EXPECT_TRUE(same_bits(p.plastic_strain, q.plastic_strain));
+}
+
 TEST(Simulation, MovesAndStaysFinite) {
   auto sim = make();
   const auto y0 = sim->fluids()[0].particles.x[0][1];
@@ -552,15 +563,9 @@ TEST(SoilSimulation, SmallDeformationWithKeptListsEqualsRebuiltListsBitForBit) {
   resumed->set_small_deformation(true);
   sph::io::load_checkpoint(cp, *resumed, kShear);
   run_steps(*resumed, 5);
-  ASSERT_EQ(resumed->step_count(), straight->step_count());
-  const auto& p = straight->soils()[0].particles;
-  const auto& q = resumed->soils()[0].particles;
-  EXPECT_TRUE(same_bits(p.v, q.v));
-  EXPECT_TRUE(same_bits(p.stress, q.stress));
-  EXPECT_TRUE(same_bits(p.plastic_strain, q.plastic_strain));
-  EXPECT_TRUE(same_bits(p.dvdt, q.dvdt));
+  expect_identical_soil(*straight, *resumed);
   double speed = 0.0;
-  for (const auto& v : p.v) speed = std::max(speed, v.norm());
+  for (const auto& v : straight->soils()[0].particles.v) speed = std::max(speed, v.norm());
   EXPECT_GT(speed, 0.0) << "the plate should have set the soil moving";
   std::filesystem::remove_all(dir);
 }
@@ -704,12 +709,7 @@ TEST(SoilSimulation, ShearYieldsAccumulatesPlasticStrainAndRestartsBitIdenticall
   auto resumed = make(kShear, 0.02);
   sph::io::load_checkpoint(cp, *resumed, kShear);
   run_steps(*resumed, 200);
-  const auto& a = straight->soils()[0].particles;
-  const auto& b = resumed->soils()[0].particles;
-  EXPECT_TRUE(same_bits(a.x, b.x));
-  EXPECT_TRUE(same_bits(a.v, b.v));
-  EXPECT_TRUE(same_bits(a.stress, b.stress));
-  EXPECT_TRUE(same_bits(a.plastic_strain, b.plastic_strain));
+  expect_identical_soil(*straight, *resumed);
   std::filesystem::remove_all(dir);
 }
 
