@@ -10,7 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from footing_csv import draw_particles, field, rows  # noqa: E402
+from footing_csv import draw_particles, draw_velocity, field, rows  # noqa: E402
 
 NC = 2.0 + math.pi
 
@@ -81,7 +81,7 @@ def main(out):
     for path in sorted(glob.glob(os.path.join(out, "particles_*.csv"))):
         head, d = rows(path)
         B = field(head, "B", "m")
-        fig, ax = plt.subplots(figsize=(7, 6))
+        fig, (ax, ax_v) = plt.subplots(2, 1, figsize=(7, 8))
         foot = draw_particles(fig, ax, d, 4)
         xc = sum(float(r["x_m"]) for r in foot) / len(foot)
         dx = field(head, "dx", "m")
@@ -92,6 +92,11 @@ def main(out):
         ax.set_ylim(ys - 1.5 * B, ys + 0.5 * B)
         ax.set_title(head.strip("# \n"), fontsize=8)
         ax.text(0.01, 0.01, "magenta: Prandtl's mechanism", transform=ax.transAxes, fontsize=7, color="k")
+        draw_velocity(fig, ax_v, d, B, dx)
+        for pts in prandtl_outline(xc, ys, B):
+            ax_v.plot([p[0] for p in pts], [p[1] for p in pts], "m-", lw=1.0)
+        ax_v.set_title("soil velocity near the footing, over the footing's speed V (Prandtl's wedge moves with the "
+                       "footing: |v|/V = 1)", fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, os.path.basename(path)[:-4] + ".png"), dpi=120)
 

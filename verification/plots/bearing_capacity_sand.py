@@ -10,7 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from footing_csv import draw_particles, field, rows  # noqa: E402
+from footing_csv import draw_particles, draw_velocity, field, rows  # noqa: E402
 
 
 def textbook(phi_deg):
@@ -72,9 +72,12 @@ def main(out):
 
     for path in sorted(glob.glob(os.path.join(out, "particles_*.csv"))):
         head, d = rows(path)
-        fig, ax = plt.subplots(figsize=(9, 3.8))
+        fig, (ax, ax_v) = plt.subplots(2, 1, figsize=(9, 7.6))
         draw_particles(fig, ax, d, 6)
         ax.set_title(head.strip("# \n"), fontsize=7)
+        draw_velocity(fig, ax_v, d, field(head, "B", "m"), field(head, "dx", "m"))
+        ax_v.set_title("soil velocity near the footing, over the footing's speed V (a rigid wedge under a rough "
+                       "footing would move with it: |v|/V = 1)", fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, os.path.basename(path)[:-4] + ".png"), dpi=120)
 
