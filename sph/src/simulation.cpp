@@ -273,23 +273,17 @@ void keep_pairs(NeighborList& nl, Keep&& keep) {
 template <int Dim>
 bool Simulation<Dim>::listed_positions_current() const {
   if (listed_sizes_.empty() || listed_coupled_ != coupled_) return false;
-  std::size_t set = 0, at = 0;
-  bool same = true;
-  auto compare = [&](const auto& sets) {
-    for (const auto& f : sets) {
+  std::size_t set = 0, at = 0;  // the next recorded set, and where its positions start
+  auto unchanged = [&](const auto& sets) {
+    return std::all_of(sets.begin(), sets.end(), [&](const auto& f) {
       const auto& x = f.particles.x;
-      if (!same || set >= listed_sizes_.size() || listed_sizes_[set++] != f.particles.size()) {
-        same = false;
-        return;
-      }
-      same = std::equal(x.begin(), x.end(), listed_positions_.begin() + static_cast<std::ptrdiff_t>(at));
+      if (set >= listed_sizes_.size() || listed_sizes_[set++] != f.particles.size()) return false;
+      const auto first = listed_positions_.begin() + static_cast<std::ptrdiff_t>(at);
       at += x.size();
-    }
+      return std::equal(x.begin(), x.end(), first);
+    });
   };
-  compare(fluids_);
-  compare(soils_);
-  compare(boundaries_);
-  return same && set == listed_sizes_.size();
+  return unchanged(fluids_) && unchanged(soils_) && unchanged(boundaries_) && set == listed_sizes_.size();
 }
 
 template <int Dim>

@@ -1,6 +1,10 @@
 """Shared by bearing_capacity_clay.py and bearing_capacity_sand.py: reading the CSV files the footing cases
 write (one '#' header line with "key = value unit" items, then a CSV table) and drawing their particles."""
 import csv
+import math
+
+import numpy as np
+from matplotlib.colors import LogNorm
 
 
 def rows(path):
@@ -34,14 +38,12 @@ def draw_particles(fig, ax, rows_, size):
 
 def draw_velocity(fig, ax, rows_, B, dx):
     """The soil's velocity relative to the footing's speed V near the footing, as arrows of length
-    0.9 min(|v|/V, 1) dx (so that they do not overlap) coloured by |v|/V on a log scale (the squeezed-out edges run at tens of V); returns the
-    footing's centre and base. In the exact rough-footing mechanisms the soil under the footing moves with it
-    (|v|/V = 1, straight down)."""
-    import numpy as np
-    from matplotlib.colors import LogNorm
+    0.9 min(|v|/V, 1) dx (so that they do not overlap) coloured by |v|/V on a log scale (the squeezed-out edges
+    run at tens of V). In the exact rough-footing mechanisms the soil under the footing moves with it (|v|/V = 1,
+    straight down)."""
     soil = [r for r in rows_ if r["set"] == "soil"]
     foot = [r for r in rows_ if r["set"] == "footing"]
-    V = max(abs(float(foot[0]["vy_m_s"])), abs(float(foot[0]["vx_m_s"])))
+    V = math.hypot(float(foot[0]["vx_m_s"]), float(foot[0]["vy_m_s"]))
     xc = sum(float(r["x_m"]) for r in foot) / len(foot)
     base = min(float(r["y_m"]) for r in foot) - dx / 2
     x = np.array([float(r["x_m"]) for r in soil])
@@ -61,4 +63,3 @@ def draw_velocity(fig, ax, rows_, B, dx):
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    return xc, base
