@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -66,7 +67,8 @@ struct Series {
 };
 
 /// The runs of a tier: (value of the case's [[check.run]] key, dx) at the tier's dx for each index in `runs`,
-/// and the `refinement` levels (finer dx) for the first of them.
+/// and the `refinement` levels (finer dx) for the first of them, or for each [[check.run]] index listed in the
+/// tier's optional `refine` (each must be one of its `runs`).
 struct RunPlan {
   std::vector<std::pair<Real, Real>> runs, refinement;
   std::vector<std::size_t> index, refinement_index;  ///< which [[check.run]] each run is
@@ -75,16 +77,30 @@ struct RunPlan {
 inline RunPlan plan_runs(const io::Config& tier, const std::vector<Real>& values) {
   RunPlan plan;
   const Real dx = tier.real("dx", io::Bounds::positive());
-  for (const auto k : tier.reals("runs", io::Bounds::closed(0, static_cast<Real>(values.size()) - 1))) {
+  const auto entry = io::Bounds::closed(0, static_cast<Real>(values.size()) - 1);
+  for (const auto k : tier.reals("runs", entry)) {
     plan.runs.emplace_back(values[static_cast<std::size_t>(k)], dx);
     plan.index.push_back(static_cast<std::size_t>(k));
   }
   if (plan.runs.empty()) tier.fail("runs", "at least one run is required");
-  for (const Real f : tier.reals("refinement", io::Bounds::positive())) {
-    if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
-    plan.refinement.emplace_back(plan.runs.front().first, f);
-    plan.refinement_index.push_back(plan.index.front());
+  std::vector<std::size_t> refined{plan.index.front()};
+  if (tier.has("refine")) {
+    refined.clear();
+    for (const auto k : tier.reals("refine", entry)) {
+      const auto e = static_cast<std::size_t>(k);
+      if (std::find(plan.index.begin(), plan.index.end(), e) == plan.index.end())
+        tier.fail("refine", fmt::format("run {} is not one of the tier's runs", e));
+      refined.push_back(e);
+    }
   }
+  const auto levels = tier.reals("refinement", io::Bounds::positive());
+  for (const Real f : levels)
+    if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
+  for (const auto e : refined)
+    for (const Real f : levels) {
+      plan.refinement.emplace_back(values[e], f);
+      plan.refinement_index.push_back(e);
+    }
   return plan;
 }
 

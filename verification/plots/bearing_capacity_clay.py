@@ -42,12 +42,14 @@ def main(out):
     runs = []
     for path in files:
         head, d = rows(path)
-        runs.append((field(head, "c", "Pa"), field(head, "dx", "m"), d))
+        runs.append((field(head, "c", "Pa"), field(head, "dx", "m"), "small deformation" in head, d))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-    for c, dx, d in runs:
+    for c, dx, small, d in runs:
         s = [float(r["s_over_B"]) for r in d]
-        (line,) = a1.plot(s, [float(r["q_over_ref"]) for r in d], lw=1, label=f"c = {c / 1e3:g} kPa, dx = {dx:g} m")
-        if "q_beside_Pa" in d[0]:  # the reaction less the part from the soil beside the sunk footing
+        tag = ", small deformation" if small else ""
+        (line,) = a1.plot(s, [float(r["q_over_ref"]) for r in d], "--" if small else "-", lw=1,
+                          label=f"c = {c / 1e3:g} kPa, dx = {dx:g} m{tag}")
+        if "q_beside_Pa" in d[0] and not small:  # the reaction less the part from the soil beside the sunk footing
             a1.plot(s, [float(r["q_over_ref"]) - float(r["q_beside_Pa"]) / c for r in d], ":", lw=1,
                     color=line.get_color())
     a1.axhline(NC, color="k", ls="--", lw=1, label=r"Prandtl $(2+\pi)c$")
@@ -64,12 +66,14 @@ def main(out):
         return sum(v) / len(v) if v else float("nan")
 
     dx0 = runs[0][1]
-    same = [(c, qu(d)) for c, dx, d in runs if dx == dx0]
-    a2.plot([c / 1e3 for c, _ in same], [q for _, q in same], "bo-", label=f"SPH, dx = {dx0:g} m")
-    refined = [(dx, qu(d)) for c, dx, d in runs if c == runs[0][0]]
-    if len(refined) > 1:
-        for dx, q in refined[1:]:
-            a2.plot([runs[0][0] / 1e3], [q], "s", label=f"SPH, c = {runs[0][0] / 1e3:g} kPa, dx = {dx:g} m")
+    for small, style, what in ((False, "bo-", ""), (True, "r^", ", small deformation")):
+        same = [(c, qu(d)) for c, dx, sm, d in runs if dx == dx0 and sm == small]
+        if not same:
+            continue
+        a2.plot([c / 1e3 for c, _ in same], [q for _, q in same], style, label=f"SPH, dx = {dx0:g} m{what}")
+        c0 = same[0][0]
+        for dx, q in [(dx, qu(d)) for c, dx, sm, d in runs if c == c0 and sm == small and dx != dx0]:
+            a2.plot([c0 / 1e3], [q], "s" if not small else "v", label=f"SPH, c = {c0 / 1e3:g} kPa, dx = {dx:g} m{what}")
     a2.axhline(NC, color="k", ls="--", lw=1, label="Prandtl 5.142")
     a2.set_xlabel("cohesion c [kPa]")
     a2.set_ylabel(r"$q_u / c$ at s/B = 0.1")
