@@ -104,6 +104,13 @@ inline RunPlan plan_runs(const io::Config& tier, const std::vector<Real>& values
   return plan;
 }
 
+/// A [[check.run]]'s optional `kinematics`: true for "small_deformation" (no particle moves: the collapse load of the
+/// undeformed layer), false for "large_deformation", the default.
+inline bool small_deformation(const io::Config& run) {
+  return run.choice_or("kinematics", {"large_deformation", "small_deformation"}, "large_deformation") ==
+         "small_deformation";
+}
+
 /// [check] read_at = [s0/B, s1/B]: the settlement window q_u is read over.
 inline std::vector<Real> read_window(const io::Config& chk) {
   auto w = chk.reals("read_at", io::Bounds::positive());

@@ -64,8 +64,7 @@ class BearingCapacityClay final : public Case {
     std::vector<bool> small;
     for (const auto& r : chk.tables("run")) {
       cs.push_back(r.real("c", io::Bounds::positive()));
-      small.push_back(r.choice_or("kinematics", {"large_deformation", "small_deformation"}, "large_deformation") ==
-                      "small_deformation");
+      small.push_back(footing::small_deformation(r));
     }
     if (cs.empty()) chk.fail("run", "at least one [[check.run]] with c is required");
     const auto plan = footing::plan_runs(tier, cs);

@@ -81,8 +81,7 @@ class BearingCapacitySand final : public Case {
     std::vector<bool> small;
     for (const auto& r : chk.tables("run")) {
       psis.push_back(r.real("psi", io::Bounds::non_negative()));
-      small.push_back(r.choice_or("kinematics", {"large_deformation", "small_deformation"}, "large_deformation") ==
-                      "small_deformation");
+      small.push_back(footing::small_deformation(r));
     }
     if (psis.empty()) chk.fail("run", "at least one [[check.run]] with psi is required");
     const auto plan = footing::plan_runs(tier, psis);
