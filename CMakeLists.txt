@@ -32,6 +32,13 @@ target_compile_options(sph_warnings INTERFACE -fno-math-errno)
 if(SPH_NATIVE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
+# GCC 12's avx512fintrin.h self-initialises a dummy vector (`__m256d __Y = __Y;` in _mm512_extractf64x4_pd), which
+# -Wmaybe-uninitialized reports wherever Eigen's AVX-512 reductions are inlined (GCC bug 105593, fixed in GCC 13).
+# The sources where that happens silence that one warning (verification/CMakeLists.txt, verification/tests/).
+set(SPH_GCC12_AVX512_WORKAROUND OFF)
+if(SPH_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set(SPH_GCC12_AVX512_WORKAROUND ON)
+endif()
 if(SPH_SANITIZE)
   target_compile_options(sph_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(sph_warnings INTERFACE -fsanitize=address,undefined)

@@ -1,6 +1,9 @@
 include(GoogleTest)
 file(GLOB VERIFY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(verification_unit_tests ${VERIFY_TEST_SOURCES})
+if(SPH_GCC12_AVX512_WORKAROUND)  # see the top-level CMakeLists.txt (GCC bug 105593)
+  set_source_files_properties(test_net_strain.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 target_link_libraries(verification_unit_tests PRIVATE sph_verification GTest::gtest_main GTest::gmock)
 gtest_discover_tests(verification_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
