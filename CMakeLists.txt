@@ -33,7 +33,8 @@ if(SPH_NATIVE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
 # GCC 12's avx512fintrin.h self-initialises a dummy vector (`__m256d __Y = __Y;` in _mm512_extractf64x4_pd), which
-# -Wmaybe-uninitialized reports wherever Eigen's AVX-512 reductions are inlined (GCC bug 105593, fixed in GCC 13).
+# -Wmaybe-uninitialized reports wherever Eigen's AVX-512 reductions are inlined (GCC bug 105593; Debian 12's GCC
+# 12.2 has it, later releases do not: the test below keeps the workaround for every GCC 12, which costs nothing).
 # The sources where that happens silence that one warning (verification/CMakeLists.txt, verification/tests/).
 set(SPH_GCC12_AVX512_WORKAROUND OFF)
 if(SPH_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

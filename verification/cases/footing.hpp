@@ -78,22 +78,29 @@ inline RunPlan plan_runs(const io::Config& tier, const std::vector<Real>& values
   RunPlan plan;
   const Real dx = tier.real("dx", io::Bounds::positive());
   const auto entry = io::Bounds::closed(0, static_cast<Real>(values.size()) - 1);
+  auto listed = [](const std::vector<std::size_t>& v, std::size_t e) {
+    return std::find(v.begin(), v.end(), e) != v.end();
+  };
   for (const auto k : tier.reals("runs", entry)) {
-    plan.runs.emplace_back(values[static_cast<std::size_t>(k)], dx);
-    plan.index.push_back(static_cast<std::size_t>(k));
+    const auto e = static_cast<std::size_t>(k);
+    if (listed(plan.index, e)) tier.fail("runs", fmt::format("run {} is listed twice", e));
+    plan.runs.emplace_back(values[e], dx);
+    plan.index.push_back(e);
   }
   if (plan.runs.empty()) tier.fail("runs", "at least one run is required");
+  const auto levels = tier.reals("refinement", io::Bounds::positive());
   std::vector<std::size_t> refined{plan.index.front()};
   if (tier.has("refine")) {
     refined.clear();
     for (const auto k : tier.reals("refine", entry)) {
       const auto e = static_cast<std::size_t>(k);
-      if (std::find(plan.index.begin(), plan.index.end(), e) == plan.index.end())
-        tier.fail("refine", fmt::format("run {} is not one of the tier's runs", e));
+      if (!listed(plan.index, e)) tier.fail("refine", fmt::format("run {} is not one of the tier's runs", e));
+      if (listed(refined, e)) tier.fail("refine", fmt::format("run {} is listed twice", e));
       refined.push_back(e);
     }
+    if (refined.empty() && !levels.empty())
+      tier.fail("refine", "is empty while `refinement` has levels: name the runs to refine, or leave `refine` out");
   }
-  const auto levels = tier.reals("refinement", io::Bounds::positive());
   for (const Real f : levels)
     if (!(f < dx)) tier.fail("refinement", fmt::format("{} m is not finer than dx = {} m", f, dx));
   for (const auto e : refined)

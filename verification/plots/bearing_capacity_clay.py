@@ -47,7 +47,7 @@ def main(out):
     for c, dx, small, d in runs:
         s = [float(r["s_over_B"]) for r in d]
         tag = ", small deformation" if small else ""
-        (line,) = a1.plot(s, [float(r["q_over_ref"]) for r in d], "--" if small else "-", lw=1,
+        (line,) = a1.plot(s, [float(r["q_over_ref"]) for r in d], "-." if small else "-", lw=1,
                           label=f"c = {c / 1e3:g} kPa, dx = {dx:g} m{tag}")
         if "q_beside_Pa" in d[0] and not small:  # the reaction less the part from the soil beside the sunk footing
             a1.plot(s, [float(r["q_over_ref"]) - float(r["q_beside_Pa"]) / c for r in d], ":", lw=1,

@@ -1,6 +1,6 @@
 // footing::plan_runs, which turns a tier's `runs`, `refinement` and optional `refine` into the footing cases' runs:
 // by default the refinement levels are those of the tier's first run; `refine` names the [[check.run]] entries that
-// get them instead, each of which must be one of the tier's runs.
+// get them instead, each of which must be one of the tier's runs; no run may be listed twice in either.
 #include "footing.hpp"
 
 #include <sph/io/case_file.hpp>
@@ -45,13 +45,28 @@ TEST(FootingPlan, RefinesEachListedRunInTurn) {
   EXPECT_DOUBLE_EQ(p.refinement[2].second, 0.005);
 }
 
-TEST(FootingPlan, RejectsARefinedRunOutsideTheTierAndACoarserLevel) {
+TEST(FootingPlan, RejectsBadRunListsAndACoarserLevel) {
   try {
     plan("dx = 0.01\nruns = [0]\nrefinement = [0.005]\nrefine = [1]\n", {10.0, 20.0});
     FAIL() << "a refined run that the tier does not run was accepted";
   } catch (const std::exception& e) {
     EXPECT_THAT(e.what(), testing::HasSubstr("refine"));
     EXPECT_THAT(e.what(), testing::HasSubstr("plan.toml"));
+  }
+  for (const auto* keys : {"dx = 0.01\nruns = [0, 1]\nrefinement = [0.005]\nrefine = [1, 1]\n",
+                           "dx = 0.01\nruns = [0, 1]\nrefinement = [0.005]\nrefine = []\n"}) {
+    try {
+      plan(keys, {10.0, 20.0});
+      FAIL() << "accepted: " << keys;
+    } catch (const std::exception& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr("refine"));
+    }
+  }
+  try {
+    plan("dx = 0.01\nruns = [0, 0]\n", {10.0});
+    FAIL() << "a run listed twice was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("twice"));
   }
   try {
     plan("dx = 0.01\nruns = [0]\nrefinement = [0.02]\n", {10.0});

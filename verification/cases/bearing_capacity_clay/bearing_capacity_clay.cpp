@@ -74,6 +74,8 @@ class BearingCapacityClay final : public Case {
     }
     for (std::size_t k = 0; k < plan.refinement.size(); ++k) {
       const auto e = plan.refinement_index[k];
+      if (k > 0 && e != plan.refinement_index[k - 1] && small[e] == small[plan.refinement_index[k - 1]])
+        tier.fail("refine", "refines two runs of the same kinematics: the studies' rows would share their names");
       refinement_.push_back(make_run(plan.refinement[k].first, plan.refinement[k].second, e, small[e]));
     }
     const Real dx = runs_.front().dx;
@@ -84,8 +86,12 @@ class BearingCapacityClay final : public Case {
 
   void run(const RunContext& ctx) override {
     const std::size_t total = runs_.size() + refinement_.size();
-    for (std::size_t k = 0; k < runs_.size(); ++k) run_one(runs_[k], ctx, k, total, k == 0);
-    // A particle snapshot of the first run and of each refinement study's finest level.
+    // A particle snapshot of the first run of each kinematics and of each refinement study's finest level.
+    for (std::size_t k = 0; k < runs_.size(); ++k) {
+      bool first = true;
+      for (std::size_t m = 0; m < k; ++m) first = first && runs_[m].small != runs_[k].small;
+      run_one(runs_[k], ctx, k, total, first);
+    }
     for (std::size_t k = 0; k < refinement_.size(); ++k)
       run_one(refinement_[k], ctx, runs_.size() + k, total,
               k + 1 == refinement_.size() || refinement_[k + 1].entry != refinement_[k].entry);
@@ -113,13 +119,14 @@ class BearingCapacityClay final : public Case {
                               r.particles, r.alpha, r.beta, r.q_u_soil / r.c));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
-        checks.info(
-            fmt::format("part of q_u / c from the soil beside the footing (above its base), c = {} kPa, dx = {} m{}",
-                        run.c / 1e3, run.dx, run.kinematics()),
-            run.q_u_beside / run.c, "-",
-            fmt::format("the clay within the kernel's reach of the footing's edges and dragging on its sunk sides, "
-                        "not part of Prandtl's surface footing; the soil below the base gives {:.3f}",
-                        (run.q_u - run.q_u_beside) / run.c));
+        if (!run.small)  // with small deformation the footing does not sink: no soil beside it
+          checks.info(
+              fmt::format("part of q_u / c from the soil beside the footing (above its base), c = {} kPa, dx = {} m",
+                          run.c / 1e3, run.dx),
+              run.q_u_beside / run.c, "-",
+              fmt::format("the clay within the kernel's reach of the footing's edges and dragging on its sunk sides, "
+                          "not part of Prandtl's surface footing; the soil below the base gives {:.3f}",
+                          (run.q_u - run.q_u_beside) / run.c));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
         checks.info(fmt::format("soil under the footing moving with it, s/B = {}-{}, c = {} kPa, dx = {} m{}",
@@ -173,6 +180,9 @@ class BearingCapacityClay final : public Case {
                   g.monotone ? "monotone" : "not monotone");
       checks.info("GCI of q_u / c (fine grid, Fs = 1.25)" + tag, g.gci_fine, "-",
                   "Roache (1994), J. Fluids Eng. 116:405");
+      checks.info("Richardson estimate of q_u / c" + tag, g.extrapolated, "-",
+                  fmt::format("from the three finest levels at their observed order; Prandtl 5.142 ({:+.1f} %)",
+                              100.0 * (g.extrapolated / kPrandtl - 1.0)));
     }
   }
 
