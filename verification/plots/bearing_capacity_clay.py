@@ -57,9 +57,9 @@ def main(out):
     a1.set_xlabel("settlement s / B")
     a1.set_ylabel("footing pressure q / c")
     a1.set_ylim(0, 7)
-    a1.legend(fontsize=7)
-    a1.text(0.98, 0.02, "dotted: less the part from the soil beside the footing (above its base)",
-            transform=a1.transAxes, fontsize=7, ha="right")
+    a1.legend(fontsize=7, loc="lower right")
+    a1.text(0.02, 0.98, "dotted: less the part from the soil beside the footing (above its base)",
+            transform=a1.transAxes, fontsize=7, ha="left", va="top")
 
     def qu(d):
         v = [float(r["q_over_ref"]) for r in d if 0.09 <= float(r["s_over_B"]) <= 0.11]
