@@ -74,9 +74,9 @@ class BearingCapacityClay final : public Case {
     }
     for (std::size_t k = 0; k < plan.refinement.size(); ++k) {
       const auto e = plan.refinement_index[k];
-      if (k > 0 && e != plan.refinement_index[k - 1] && small[e] == small[plan.refinement_index[k - 1]])
-        tier.fail("refine", "refines two runs of the same kinematics: the studies' rows would share their names");
       refinement_.push_back(make_run(plan.refinement[k].first, plan.refinement[k].second, e, small[e]));
+      if (starts_study(k) && k > 0 && small[e] == refinement_[k - 1].small)
+        tier.fail("refine", "refines two runs of the same kinematics: the studies' rows would share their names");
     }
     const Real dx = runs_.front().dx;
     auto scene = io::build_scene<Dim>(config, dx);
@@ -87,14 +87,14 @@ class BearingCapacityClay final : public Case {
   void run(const RunContext& ctx) override {
     const std::size_t total = runs_.size() + refinement_.size();
     // A particle snapshot of the first run of each kinematics and of each refinement study's finest level.
+    bool drawn[2] = {false, false};  // by kinematics: large, small
     for (std::size_t k = 0; k < runs_.size(); ++k) {
-      bool first = true;
-      for (std::size_t m = 0; m < k; ++m) first = first && runs_[m].small != runs_[k].small;
-      run_one(runs_[k], ctx, k, total, first);
+      const bool snapshot = !drawn[runs_[k].small];
+      drawn[runs_[k].small] = true;
+      run_one(runs_[k], ctx, k, total, snapshot);
     }
     for (std::size_t k = 0; k < refinement_.size(); ++k)
-      run_one(refinement_[k], ctx, runs_.size() + k, total,
-              k + 1 == refinement_.size() || refinement_[k + 1].entry != refinement_[k].entry);
+      run_one(refinement_[k], ctx, runs_.size() + k, total, k + 1 == refinement_.size() || starts_study(k + 1));
   }
 
   void evaluate(CheckList& checks) override {
@@ -148,10 +148,13 @@ class BearingCapacityClay final : public Case {
                                 run.energy.work, run.energy.gain, run.energy.created));
     // One refinement study per refined [[check.run]]: its run at the tier's dx, then its finer levels.
     for (std::size_t k = 0; k < refinement_.size(); ++k)
-      if (k == 0 || refinement_[k].entry != refinement_[k - 1].entry) study(checks, src, refinement_[k].entry);
+      if (starts_study(k)) study(checks, src, refinement_[k].entry);
   }
 
  private:
+  /// Whether refinement_[k] is the first finer level of its [[check.run]] (plan_runs groups them by run).
+  bool starts_study(std::size_t k) const { return k == 0 || refinement_[k].entry != refinement_[k - 1].entry; }
+
   /// The refinement study of one [[check.run]]: q_u at its finest level against Prandtl, each level's q_u / c, and
   /// with three levels the observed order and the GCI.
   void study(CheckList& checks, const std::string& src, std::size_t entry) const {
