@@ -1119,6 +1119,45 @@ void Simulation<Dim>::validate_state() const {
 }
 
 template <int Dim>
+void Simulation<Dim>::bond(std::size_t boundary, std::size_t soil, std::vector<Index> particles) {
+  if (boundary >= boundaries_.size())
+    throw std::invalid_argument(fmt::format("bond: no boundary set {} (there are {})", boundary, boundaries_.size()));
+  if (soil >= soils_.size())
+    throw std::invalid_argument(fmt::format("bond: no soil set {} (there are {})", soil, soils_.size()));
+  const auto& p = soils_[soil].particles;
+  if (soils_[soil].fixed && !particles.empty())
+    throw std::invalid_argument(fmt::format("bond: soil set '{}' is held fixed", p.name()));
+  std::vector<char> seen(static_cast<std::size_t>(p.size()), 0);
+  for (const Index i : particles) {
+    if (i < 0 || i >= p.size())
+      throw std::invalid_argument(
+          fmt::format("bond: soil set '{}' has no particle {} (it has {})", p.name(), i, p.size()));
+    if (seen[static_cast<std::size_t>(i)]++)
+      throw std::invalid_argument(fmt::format("bond: particle {} of soil set '{}' is listed twice", i, p.name()));
+  }
+  auto& b = boundaries_[boundary];
+  b.bonded.resize(soils_.size());
+  b.bonded[soil] = std::move(particles);
+}
+
+template <int Dim>
+void Simulation<Dim>::hold_bonded() {
+  // Serial, in list order: the recorded force does not depend on the thread count.
+  for (auto& b : boundaries_)
+    for (std::size_t s = 0; s < b.bonded.size(); ++s) {
+      auto& p = soils_[s].particles;
+      for (const Index i : b.bonded[s]) {
+        if (b.record_force) {
+          const Vec<Dim> f = p.mass[i] * p.dvdt[i];  // the set holds i at its own (constant) velocity
+          b.force += f;
+          b.soil_reaction[s][static_cast<std::size_t>(i)] += f;
+        }
+        p.v[i] = b.velocity;
+      }
+    }
+}
+
+template <int Dim>
 void Simulation<Dim>::step() {
   if (!initialised_) throw std::logic_error("Simulation::step called before initialise()");
   save_backup();
@@ -1154,8 +1193,12 @@ void Simulation<Dim>::step() {
   };
   kick(fluids_);
   kick(soils_);
+  hold_bonded();
   fluid_continuity();
-  soil_rates();  // density and stress from v_{n+1/2}, then the soil moves with the fluids below
+  soil_rates();                      // density and stress from v_{n+1/2}, then the soil moves with the fluids below
+  for (const auto& b : boundaries_)  // bonded particles move with their set, exactly
+    for (std::size_t s = 0; s < b.bonded.size(); ++s)
+      for (const Index i : b.bonded[s]) soils_[s].particles.vxsph[i] = Vec<Dim>::Zero();
   auto drift = [&](auto& sets) {
     for (auto& f : sets) {
       if constexpr (requires { f.fixed; })

@@ -597,6 +597,62 @@ TEST(SoilSimulation, ReactionPerSoilParticleSumsToTheRecordedForce) {
   EXPECT_TRUE(sim->boundaries()[0].soil_reaction.empty());
 }
 
+// Soil particles bonded to a moving plate (a perfectly rough contact) move with it exactly, and the plate's recorded
+// force includes what holds them: with every wall recording, the free soil's momentum rate plus the walls' recorded
+// forces is the soil's weight (zero here: no gravity), which fails if the bonded particles' share is left out.
+TEST(SoilSimulation, BondedParticlesMoveWithTheirBodyWhichRecordsTheForceHoldingThem) {
+  std::string text = kShear;
+  text.replace(text.find("record_force = false"), 20, "record_force = true");  // the base records too
+  auto sim = make(text, 0.02);
+  const auto& p = sim->soils()[0].particles;
+  std::vector<Index> top;
+  for (Index i = 0; i < p.size(); ++i)
+    if (p.x[i][1] > 0.2 - 0.02) top.push_back(i);
+  ASSERT_EQ(top.size(), 10u);
+  sim->bond(1, 0, top);
+  const auto x0 = p.x;
+  const int steps = 20;
+  for (int k = 0; k < steps; ++k) sim->step();
+  const auto& plate = sim->boundaries()[1];
+  std::vector<char> bonded(static_cast<std::size_t>(p.size()), 0);
+  for (const Index i : top) {
+    bonded[static_cast<std::size_t>(i)] = 1;
+    EXPECT_EQ(p.v[i], plate.velocity) << "particle " << i;
+    const double dx = p.x[i][0] - x0[static_cast<std::size_t>(i)][0], moved = std::remainder(dx, 0.2);
+    EXPECT_NEAR(moved, steps * sim->dt() * plate.velocity[0], 1e-12) << "particle " << i;
+    EXPECT_EQ(p.x[i][1], x0[static_cast<std::size_t>(i)][1]) << "particle " << i;
+  }
+  sph::Vec<2> balance = sph::Vec<2>::Zero(), held = sph::Vec<2>::Zero();
+  for (Index i = 0; i < p.size(); ++i) (bonded[static_cast<std::size_t>(i)] ? held : balance) += p.mass[i] * p.dvdt[i];
+  for (const auto& b : sim->boundaries()) balance += b.force;
+  ASSERT_GT(held.norm(), 1e-3 * plate.force.norm()) << "the test needs the bonded particles to be held";
+  EXPECT_NEAR(balance.norm(), 0.0, 1e-9 * plate.force.norm());
+  sph::Vec<2> sum = sph::Vec<2>::Zero();  // the per-particle reaction still sums to the recorded force
+  for (const auto& f : plate.soil_reaction[0]) sum += f;
+  EXPECT_NEAR((sum - plate.force).norm(), 0.0, 1e-12 * plate.force.norm());
+  sim->bond(1, 0, {});  // released: they are free soil again
+  sim->step();
+  EXPECT_NE(p.v[top[0]], plate.velocity);
+}
+
+TEST(SoilSimulation, BondingRefusesUnknownSetsAndParticles) {
+  auto sim = make(kShear, 0.02);
+  const Index n = sim->soils()[0].particles.size();
+  auto refused = [&](std::size_t b, std::size_t s, std::vector<Index> ids, const std::string& text) {
+    try {
+      sim->bond(b, s, std::move(ids));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(text));
+    }
+  };
+  refused(2, 0, {0}, "no boundary set 2");
+  refused(1, 1, {0}, "no soil set 1");
+  refused(1, 0, {n}, fmt::format("no particle {}", n));
+  refused(1, 0, {-1}, "no particle -1");
+  refused(1, 0, {3, 4, 3}, "particle 3 of soil set 'soil' is listed twice");
+}
+
 // A prescribed external acceleration enters the soil's momentum equation: from rest, with no gravity and a uniform
 // initial stress, one step moves only the loaded particles' velocity by dt a (the others' by what the stress and
 // walls give them, the same as without the load), and a table of the wrong size is refused.

@@ -60,6 +60,8 @@ struct Series {
   /// over the footing's, of the soil within B/4 of its axis and B/4 below its base (inside any such wedge: 1 in
   /// those mechanisms); `base_stuck` the share of the soil's first row under it that moves with it, |v -
   /// v_footing| < |v_footing| / 2 (1 in those mechanisms; the rest slips, squeezed out under the footing's edges).
+  /// With a bonded base (Contact::bonded) both are measured below the bonded row, which moves with the footing by
+  /// construction: the core from the row's lower face, and the first row being the second row of soil.
   std::vector<Real> core_velocity, base_stuck;
   std::string stopped;  ///< the solver's message if the state became invalid before the end (empty: it did not)
 
@@ -139,19 +141,38 @@ inline Span footing_span(const Simulation<Dim>& s, Real dx) {
   return sp;
 }
 
-/// Mean -sigma_yy of the soil particles within one spacing below the footing's base and under its width.
-inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {
+/// The soil's first row under the footing: the particles under its width within one spacing below its base.
+inline std::vector<Index> first_row_under(const Simulation<Dim>& s, Real dx) {
   const auto [base, x0, x1] = footing_span(s, dx);
   const auto& p = s.soils()[0].particles;
-  Real sum = 0.0;
-  int n = 0;
+  std::vector<Index> row;
   for (Index i = 0; i < p.size(); ++i)
-    if (p.x[i][0] > x0 && p.x[i][0] < x1 && p.x[i][1] < base && p.x[i][1] > base - dx) {
-      sum -= p.stress[i](1, 1);
-      ++n;
-    }
-  return n > 0 ? sum / n : std::nan("");
+    if (p.x[i][0] > x0 && p.x[i][0] < x1 && p.x[i][1] < base && p.x[i][1] > base - dx) row.push_back(i);
+  return row;
 }
+
+/// Mean -sigma_yy of the soil's first row under the footing.
+inline Real soil_pressure_below(const Simulation<Dim>& s, Real dx) {
+  const auto& p = s.soils()[0].particles;
+  const auto row = first_row_under(s, dx);
+  Real sum = 0.0;
+  for (const Index i : row) sum -= p.stress[i](1, 1);
+  return row.empty() ? std::nan("") : sum / static_cast<Real>(row.size());
+}
+
+/// How a rough footing's base holds the soil under it ([check] base_contact).
+/// - `bonded`: the soil's first row under the base is bonded to the footing when the push begins
+///   (Simulation::bond): it moves with the footing, so that there is no relative motion at the base, the
+///   condition a perfectly rough footing stands for in the exact solutions (Prandtl's rigid wedge, the exact rough
+///   N_gamma), as prescribed velocities on the contact nodes do in finite elements. The force that holds the row is
+///   part of the footing's reaction, and the row's own weight is not.
+/// - `wall`: the footing's particles alone, a no-slip wall whose pairs grip the soil only through the kernel: at
+///   dx = 0.01 m two thirds of the first row under a 7-particle footing slip out from under it (NOTES.md).
+enum class Contact { wall, bonded };
+inline Contact base_contact(const io::Config& chk) {
+  return chk.choice("base_contact", {"wall", "bonded"}) == "bonded" ? Contact::bonded : Contact::wall;
+}
+inline const char* to_string(Contact c) { return c == Contact::bonded ? "bonded" : "wall"; }
 
 /// Vertical force on the footing from the soil particles beside it (above its base), per unit footing width [Pa].
 inline Real pressure_from_beside(const Simulation<Dim>& s, Real dx, Real B) {
@@ -175,8 +196,9 @@ struct MotionUnder {
   Real core_velocity = 0.0, base_stuck = 0.0;
   int core_particles = 0, row_particles = 0;
 };
-inline MotionUnder motion_under(const Simulation<Dim>& s, Real dx, Real B) {
-  const auto [base, x0, x1] = footing_span(s, dx);
+inline MotionUnder motion_under(const Simulation<Dim>& s, Real dx, Real B, Real contact_depth) {
+  auto [base, x0, x1] = footing_span(s, dx);
+  base -= contact_depth;  // below a bonded row, which moves with the footing by construction
   const auto& foot = s.boundaries().back();
   const Real V = foot.velocity.norm();
   const Real xc = 0.5 * (x0 + x1), eps = 1e-6 * dx;
@@ -271,12 +293,15 @@ inline Budget energy_budget(const Series& r, Real s_end) {
 }
 
 /// Push the footing (moving at its prescribed velocity from the current time) until `end_time`, sampling
-/// every `every` seconds; settlement counts from `t0`. Writes the particles once the settlement reaches
-/// `snapshot_s` (if a file is given). If the state becomes invalid (NaN, a particle leaving the domain) the
-/// series so far is returned with the solver's message in `stopped`.
-inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Real dx, Real B,
+/// every `every` seconds; settlement counts from `t0`. With Contact::bonded the soil's first row under the base
+/// is bonded to the footing first. Writes the particles once the settlement reaches `snapshot_s` (if a file is
+/// given). If the state becomes invalid (NaN, a particle leaving the domain) the series so far is returned with
+/// the solver's message in `stopped`.
+inline Series push(Simulation<Dim>& sim, Contact contact, Real t0, Real end_time, Real every, Real dx, Real B,
                    const std::filesystem::path& snapshot_file, Real snapshot_s, const std::string& header,
                    const std::function<void(const ProgressInfo&)>& progress) {
+  const Real contact_depth = contact == Contact::bonded ? dx : 0.0;
+  if (contact == Contact::bonded) sim.bond(sim.boundaries().size() - 1, 0, first_row_under(sim, dx));
   const Real V = -sim.boundaries().back().velocity[1];
   Series r;
   Real surface = -1e300;  // the soil's highest particle when the push begins
@@ -299,7 +324,7 @@ inline Series push(Simulation<Dim>& sim, Real t0, Real end_time, Real every, Rea
                    r.heave.push_back(highest_beside(s, dx) - surface);
                    r.work.push_back(work);
                    r.energy_gain.push_back(energy(s) - energy0);
-                   const auto m = motion_under(s, dx, B);
+                   const auto m = motion_under(s, dx, B, contact_depth);
                    r.core_velocity.push_back(m.core_velocity);
                    r.base_stuck.push_back(m.base_stuck);
                  }});

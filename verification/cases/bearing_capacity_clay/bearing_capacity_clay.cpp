@@ -57,6 +57,7 @@ class BearingCapacityClay final : public Case {
     E_over_c_ = chk.real("E_over_c", io::Bounds::positive());
     c_ref_ = chk.real("viscosity_c_ref", io::Bounds::positive());
     window_ = footing::read_window(chk);
+    contact_ = footing::base_contact(chk);
     tol_ = chk.real("tolerance", io::Bounds::positive());
     fine_tol_ = chk.real("fine_tolerance", io::Bounds::positive());
     snapshot_at_ = chk.real("snapshot_at", io::Bounds::positive());
@@ -212,7 +213,7 @@ class BearingCapacityClay final : public Case {
                                            r.c, params.E, r.alpha, r.beta, r.kinematics());
     const auto snap = snapshot ? ctx.out_dir / fmt::format("particles_{}.csv", k) : std::filesystem::path{};
     const auto series = footing::push(
-        sim, 0.0, scene.output.end_time, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_, header,
+        sim, contact_, 0.0, scene.output.end_time, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_, header,
         [&](const ProgressInfo& pi) {
           ctx.progress(
               (static_cast<double>(k) + pi.time / pi.end_time) / static_cast<double>(total),
@@ -233,6 +234,7 @@ class BearingCapacityClay final : public Case {
 
   std::optional<io::Config> config_;
   DruckerPragerParams base_;
+  footing::Contact contact_ = footing::Contact::wall;
   Real B_ = 0, E_over_c_ = 0, c_ref_ = 0, tol_ = 0, fine_tol_ = 0, snapshot_at_ = 0;
   std::vector<Real> window_;
   std::vector<Run> runs_, refinement_;

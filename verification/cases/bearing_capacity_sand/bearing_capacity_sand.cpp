@@ -72,6 +72,7 @@ class BearingCapacitySand final : public Case {
     settle_damping_ = chk.real("settle_damping", io::Bounds::positive());
     push_damping_ = chk.real("push_damping", io::Bounds::non_negative());
     window_ = footing::read_window(chk);
+    contact_ = footing::base_contact(chk);
     tol_ = chk.real("tolerance", io::Bounds::positive());
     geo_tol_ = chk.real("geostatic_tolerance", io::Bounds::positive());
     skip_layers_ = static_cast<int>(chk.integer("skip_layers", 0, 10));
@@ -305,8 +306,8 @@ class BearingCapacitySand final : public Case {
     foot.velocity = push_velocity;
     const Real t0 = sim.time();
     const auto snap = ctx.out_dir / fmt::format("particles_{}.csv", k);  // every run: one may stop early
-    const auto series = footing::push(sim, t0, end, scene.output.series_every, r.dx, B_, snap, snapshot_at_ * B_,
-                                      header, progress("pushing"));
+    const auto series = footing::push(sim, contact_, t0, end, scene.output.series_every, r.dx, B_, snap,
+                                      snapshot_at_ * B_, header, progress("pushing"));
     r.stopped = series.stopped;
     r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
@@ -323,6 +324,7 @@ class BearingCapacitySand final : public Case {
 
   std::optional<io::Config> config_;
   DruckerPragerParams base_;
+  footing::Contact contact_ = footing::Contact::wall;
   Real B_ = 0, H_ = 0, K0_ = 0, settle_time_ = 0, settle_damping_ = 0, push_damping_ = 0, tol_ = 0, geo_tol_ = 0,
        margin_ = 0;
   Real snapshot_at_ = 0, gamma_ = 0, n_q_ = 0;

@@ -184,6 +184,8 @@ struct BoundarySet {
   /// computed (the same pairs as `force`, summed per soil particle), so that a case can tell where the reaction
   /// comes from (e.g. a sunk footing's base from its sides).
   std::vector<std::vector<Vec<Dim>>> soil_reaction;
+  /// Soil particles bonded to the set (Simulation::bond), for each soil set: a perfectly rough contact.
+  std::vector<std::vector<Index>> bonded;
   // Scratch of the current step: the soil beside the wall as the wall particles mirror it.
   std::vector<Vec<Dim>> soil_vbc;    ///< velocity shown to the soil (no-slip or free-slip extrapolation)
   std::vector<Real> solid_fraction;  ///< phi_w of a coupled soil (physics/seepage.hpp)
@@ -230,6 +232,18 @@ class Simulation {
   void saturate_pores();
   /// True when a fluid set and a soil set with seepage are coupled.
   bool coupled() const { return coupled_; }
+  /// Bond particles of soil set `soil` to boundary set `boundary`: a perfectly rough contact, with no relative
+  /// motion at the interface (the soil under a rough footing's base, which the exact rough-footing solutions
+  /// assume moves with the footing). From the next step on, after each kick the bonded particles take the set's
+  /// velocity (and no XSPH correction), so that they move with it; their stresses still evolve from their velocity
+  /// gradient. The set holds each of them with the force -m_i a_i, a_i the acceleration the step gave it (the SPH
+  /// sums, gravity, any external load and damping), so m_i a_i is its force on the set: with `record_force` it is
+  /// added to `force` and to the particle's `soil_reaction`. The set bears its bonded particles' weight, so that a
+  /// body resting on the soil records no force and a pushed one records what the soil around the bonded particles
+  /// resists with (its bearing pressure, not the weight of the particles it carries). The bonded particles are replaced
+  /// by each call (an empty list releases them); bonds are set by the caller, not read from case files, and not
+  /// checkpointed. Throws std::invalid_argument for a set or particle index out of range or a particle listed twice.
+  void bond(std::size_t boundary, std::size_t soil, std::vector<Index> particles);
   /// Advance one step. Throws SimulationError if the new state is invalid; `restore_last_good()` then
   /// puts back the state before that step, so that the caller can checkpoint it.
   void step();
@@ -297,6 +311,7 @@ class Simulation {
   Vec<Dim> pore_water_force(std::size_t a, Index i, const K& W);
   void soil_forces();
   void soil_rates();
+  void hold_bonded();
   void validate_state() const;
   void build_neighbors();
   bool listed_positions_current() const;  ///< small deformation: nothing has moved since the last build
