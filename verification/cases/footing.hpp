@@ -63,7 +63,8 @@ struct Series {
   /// With a bonded base (Contact::bonded) both are measured below the bonded row, which moves with the footing by
   /// construction: the core from the row's lower face, and the first row being the second row of soil.
   std::vector<Real> core_velocity, base_stuck;
-  std::string stopped;  ///< the solver's message if the state became invalid before the end (empty: it did not)
+  std::string stopped;     ///< the solver's message if the state became invalid before the end (empty: it did not)
+  std::size_t bonded = 0;  ///< soil particles bonded to the footing's base (Contact::bonded), 0 with Contact::wall
 
   Real settlement_reached() const { return s.empty() ? 0.0 : s.back(); }
 };
@@ -172,7 +173,17 @@ enum class Contact { wall, bonded };
 inline Contact base_contact(const io::Config& chk) {
   return chk.choice("base_contact", {"wall", "bonded"}) == "bonded" ? Contact::bonded : Contact::wall;
 }
-inline const char* to_string(Contact c) { return c == Contact::bonded ? "bonded" : "wall"; }
+/// How a run's base held the soil, for the report's notes.
+inline std::string contact_note(std::size_t bonded) {
+  return bonded > 0 ? fmt::format("base: the soil's first row under the footing ({} particles) bonded to it", bonded)
+                    : "base: the footing's particles alone (no-slip wall pairs)";
+}
+/// Where the core and first row of Series::core_velocity and Series::base_stuck are measured from.
+inline std::string motion_note(std::size_t bonded) {
+  return bonded > 0 ? " (measured below the bonded first row, which moves with the footing by construction: the "
+                      "first row here is the soil's second)"
+                    : "";
+}
 
 /// Vertical force on the footing from the soil particles beside it (above its base), per unit footing width [Pa].
 inline Real pressure_from_beside(const Simulation<Dim>& s, Real dx, Real B) {
@@ -301,9 +312,13 @@ inline Series push(Simulation<Dim>& sim, Contact contact, Real t0, Real end_time
                    const std::filesystem::path& snapshot_file, Real snapshot_s, const std::string& header,
                    const std::function<void(const ProgressInfo&)>& progress) {
   const Real contact_depth = contact == Contact::bonded ? dx : 0.0;
-  if (contact == Contact::bonded) sim.bond(sim.boundaries().size() - 1, 0, first_row_under(sim, dx));
-  const Real V = -sim.boundaries().back().velocity[1];
   Series r;
+  if (contact == Contact::bonded) {
+    auto row = first_row_under(sim, dx);
+    r.bonded = row.size();
+    sim.bond(sim.boundaries().size() - 1, 0, std::move(row));
+  }
+  const Real V = -sim.boundaries().back().velocity[1];
   Real surface = -1e300;  // the soil's highest particle when the push begins
   for (const auto& x : sim.soils()[0].particles.x) surface = std::max(surface, x[1]);
   auto energy = [](const Simulation<Dim>& s) { return s.kinetic_energy() + s.elastic_energy() + s.potential_energy(); };

@@ -27,6 +27,7 @@ struct Run {
   std::size_t entry = 0;           ///< which [[check.run]]
   bool small = false;              ///< small-deformation kinematics ([[check.run]] kinematics = "small_deformation")
   Real alpha = 0.0, beta = 0.0;    ///< the soil's artificial viscosity in this run (scaled with c)
+  std::size_t bonded = 0;          ///< soil particles bonded to the footing's base (footing::Contact::bonded)
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Real q_u_beside = 0.0;           ///< the part of q_u from the soil above the footing's base (beside it)
   footing::Budget energy;          ///< up to the end of the read window
@@ -115,9 +116,9 @@ class BearingCapacityClay final : public Case {
                       run.stopped_at / B_, "s/B", run.stopped);
     for (const auto& r : runs_)
       checks.info(fmt::format("q_u / c, c = {} kPa{}", r.c / 1e3, r.kinematics()), r.q_u / r.c, "-",
-                  fmt::format("Prandtl 5.142; {} particles; alpha = {:.4g}, beta = {:.4g}; the soil's -sigma_yy just "
-                              "below the footing (the paper's 'mean stress below the footing') gives {:.3f}",
-                              r.particles, r.alpha, r.beta, r.q_u_soil / r.c));
+                  fmt::format("Prandtl 5.142; {} particles; alpha = {:.4g}, beta = {:.4g}; {}; the soil's -sigma_yy "
+                              "just below the footing (the paper's 'mean stress below the footing') gives {:.3f}",
+                              r.particles, r.alpha, r.beta, footing::contact_note(r.bonded), r.q_u_soil / r.c));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
         if (!run.small)  // with small deformation the footing does not sink: no soil beside it
@@ -136,8 +137,8 @@ class BearingCapacityClay final : public Case {
                     fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and "
                                 "B/4 below its base: 1 in Prandtl's rough-footing mechanism, whose rigid wedge moves "
                                 "with the footing. Of the first row under the footing {:.0f} % moves with it (|v - "
-                                "v_footing| < |v_footing| / 2; 100 % in that mechanism)",
-                                100.0 * run.base_stuck));
+                                "v_footing| < |v_footing| / 2; 100 % in that mechanism){}",
+                                100.0 * run.base_stuck, footing::motion_note(run.bonded)));
     for (const auto* r : {&runs_, &refinement_})
       for (const auto& run : *r)
         checks.info(fmt::format("energy the footing's work left undissipated by s/B = {}, c = {} kPa, dx = {} m{}",
@@ -224,6 +225,7 @@ class BearingCapacityClay final : public Case {
     r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
+    r.bonded = series.bonded;
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
     r.core_velocity = footing::window_mean(series, series.core_velocity, B_, window_);
     r.base_stuck = footing::window_mean(series, series.base_stuck, B_, window_);

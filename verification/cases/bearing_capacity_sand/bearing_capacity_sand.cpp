@@ -41,6 +41,7 @@ struct Run {
   std::string label() const {
     return fmt::format("psi = {} deg, dx = {} m{}", psi, dx, small ? ", small deformation" : "");
   }
+  std::size_t bonded = 0;          ///< soil particles bonded to the footing's base (footing::Contact::bonded)
   Real q_u = 0.0, q_u_soil = 0.0;  ///< footing pressure, and the soil's -sigma_yy below it, at s/B in the window
   Real geostatic_error = 0.0;      ///< relative L2 error of sigma_v against gamma d when the footing starts
   Real heave = 0.0;                ///< highest soil beside the footing above the starting surface, in the window [m]
@@ -172,16 +173,16 @@ class BearingCapacitySand final : public Case {
         checks.info(fmt::format("run stopped early, {}", r.label()), r.stopped_at / B_, "s/B", r.stopped);
       checks.info(fmt::format("SPH N_gamma = q_u / (1/2 gamma B), {} ({} particles)", r.label(), r.particles),
                   r.q_u / unit, "-",
-                  fmt::format("1/2 gamma B = {:.1f} Pa; the soil's -sigma_yy just below the footing gives {:.2f}", unit,
-                              r.q_u_soil / unit));
+                  fmt::format("1/2 gamma B = {:.1f} Pa; {}; the soil's -sigma_yy just below the footing gives {:.2f}",
+                              unit, footing::contact_note(r.bonded), r.q_u_soil / unit));
       checks.info(
           fmt::format("soil under the footing moving with it, s/B = {}-{}, {}", window_[0], window_[1], r.label()),
           r.core_velocity, "-",
           fmt::format("mean downward velocity, over the footing's, of the soil within B/4 of its axis and B/4 "
                       "below its base: 1 in the exact rough-footing mechanism, whose rigid wedge moves with the "
                       "footing. Of the first row under the footing {:.0f} % moves with it (|v - v_footing| < "
-                      "|v_footing| / 2; 100 % in that mechanism)",
-                      100.0 * r.base_stuck));
+                      "|v_footing| / 2; 100 % in that mechanism){}",
+                      100.0 * r.base_stuck, footing::motion_note(r.bonded)));
       if (!r.small) {  // with small deformation nothing moves: no heave, no soil beside the footing
         checks.info(
             fmt::format("surface heave beside the footing at s/B = {}-{}, {}", window_[0], window_[1], r.label()),
@@ -312,6 +313,7 @@ class BearingCapacitySand final : public Case {
     r.stopped_at = series.settlement_reached();
     r.q_u = footing::window_mean(series, series.q, B_, window_);
     r.q_u_soil = footing::window_mean(series, series.q_soil, B_, window_);
+    r.bonded = series.bonded;
     r.heave = footing::window_mean(series, series.heave, B_, window_);
     r.q_u_beside = footing::window_mean(series, series.q_beside, B_, window_);
     r.energy = footing::energy_budget(series, window_[1] * B_);
