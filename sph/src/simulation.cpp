@@ -1135,6 +1135,12 @@ void Simulation<Dim>::bond(std::size_t boundary, std::size_t soil, std::vector<I
     if (seen[static_cast<std::size_t>(i)]++)
       throw std::invalid_argument(fmt::format("bond: particle {} of soil set '{}' is listed twice", i, p.name()));
   }
+  for (std::size_t other = 0; other < boundaries_.size(); ++other)  // one body per particle
+    if (other != boundary && soil < boundaries_[other].bonded.size())
+      for (const Index i : boundaries_[other].bonded[soil])
+        if (seen[static_cast<std::size_t>(i)])
+          throw std::invalid_argument(fmt::format("bond: particle {} of soil set '{}' is bonded to boundary set '{}'",
+                                                  i, p.name(), boundaries_[other].particles.name()));
   auto& b = boundaries_[boundary];
   b.bonded.resize(soils_.size());
   b.bonded[soil] = std::move(particles);
@@ -1142,13 +1148,16 @@ void Simulation<Dim>::bond(std::size_t boundary, std::size_t soil, std::vector<I
 
 template <int Dim>
 void Simulation<Dim>::hold_bonded() {
-  // Serial, in list order: the recorded force does not depend on the thread count.
+  // Serial, in list order: the recorded force does not depend on the thread count. The set's impulse on i over the
+  // step takes it from its kicked velocity to the set's, so i's force on the set is m (v_kicked - v_set) / dt: m a
+  // once i moves with the set, and on the first step also what brings it to the set's velocity.
   for (auto& b : boundaries_)
     for (std::size_t s = 0; s < b.bonded.size(); ++s) {
+      if (soils_[s].fixed) continue;  // a skeleton held in place stays in place
       auto& p = soils_[s].particles;
       for (const Index i : b.bonded[s]) {
         if (b.record_force) {
-          const Vec<Dim> f = p.mass[i] * p.dvdt[i];  // the set holds i at its own (constant) velocity
+          const Vec<Dim> f = p.mass[i] * (p.v[i] - b.velocity) / dt_;
           b.force += f;
           b.soil_reaction[s][static_cast<std::size_t>(i)] += f;
         }

@@ -598,11 +598,13 @@ TEST(SoilSimulation, ReactionPerSoilParticleSumsToTheRecordedForce) {
 }
 
 // Soil particles bonded to a moving plate (a perfectly rough contact) move with it exactly, and the plate's recorded
-// force includes what holds them: with every wall recording, the free soil's momentum rate plus the walls' recorded
-// forces is the soil's weight (zero here: no gravity), which fails if the bonded particles' share is left out.
+// force includes what holds them and bears their weight: with every wall recording, the free soil's momentum rate
+// plus the walls' recorded forces is the weight of the whole soil, bonded particles included. It fails if the bonded
+// particles' share is left out, or if their weight is not the plate's.
 TEST(SoilSimulation, BondedParticlesMoveWithTheirBodyWhichRecordsTheForceHoldingThem) {
   std::string text = kShear;
   text.replace(text.find("record_force = false"), 20, "record_force = true");  // the base records too
+  text.replace(text.find("gravity = [0.0, 0.0]"), 20, "gravity = [0.0, -9.81]");
   auto sim = make(text, 0.02);
   const auto& p = sim->soils()[0].particles;
   std::vector<Index> top;
@@ -622,11 +624,18 @@ TEST(SoilSimulation, BondedParticlesMoveWithTheirBodyWhichRecordsTheForceHolding
     EXPECT_NEAR(moved, steps * sim->dt() * plate.velocity[0], 1e-12) << "particle " << i;
     EXPECT_EQ(p.x[i][1], x0[static_cast<std::size_t>(i)][1]) << "particle " << i;
   }
-  sph::Vec<2> balance = sph::Vec<2>::Zero(), held = sph::Vec<2>::Zero();
-  for (Index i = 0; i < p.size(); ++i) (bonded[static_cast<std::size_t>(i)] ? held : balance) += p.mass[i] * p.dvdt[i];
+  sph::Vec<2> balance = sph::Vec<2>::Zero(), held = sph::Vec<2>::Zero(), weight = sph::Vec<2>::Zero(),
+              bonded_weight = sph::Vec<2>::Zero();
+  for (Index i = 0; i < p.size(); ++i) {
+    const bool b = bonded[static_cast<std::size_t>(i)];
+    (b ? held : balance) += p.mass[i] * p.dvdt[i];
+    weight += p.mass[i] * sim->gravity();
+    if (b) bonded_weight += p.mass[i] * sim->gravity();
+  }
   for (const auto& b : sim->boundaries()) balance += b.force;
   ASSERT_GT(held.norm(), 1e-3 * plate.force.norm()) << "the test needs the bonded particles to be held";
-  EXPECT_NEAR(balance.norm(), 0.0, 1e-9 * plate.force.norm());
+  ASSERT_GT(bonded_weight.norm(), 1e-6 * plate.force.norm()) << "and their weight to show";
+  EXPECT_NEAR((balance - weight).norm(), 0.0, 1e-9 * plate.force.norm());
   sph::Vec<2> sum = sph::Vec<2>::Zero();  // the per-particle reaction still sums to the recorded force
   for (const auto& f : plate.soil_reaction[0]) sum += f;
   EXPECT_NEAR((sum - plate.force).norm(), 0.0, 1e-12 * plate.force.norm());
@@ -651,6 +660,10 @@ TEST(SoilSimulation, BondingRefusesUnknownSetsAndParticles) {
   refused(1, 0, {n}, fmt::format("no particle {}", n));
   refused(1, 0, {-1}, "no particle -1");
   refused(1, 0, {3, 4, 3}, "particle 3 of soil set 'soil' is listed twice");
+  sim->bond(0, 0, {3});
+  refused(1, 0, {4, 3}, "particle 3 of soil set 'soil' is bonded to boundary set 'base'");
+  sim->soils()[0].fixed = true;
+  refused(0, 0, {3}, "soil set 'soil' is held fixed");
 }
 
 // A prescribed external acceleration enters the soil's momentum equation: from rest, with no gravity and a uniform

@@ -1,7 +1,8 @@
 // footing::motion_under, the footing cases' diagnostic of how the soil under a rough footing moves with it: on the
 // sand case's own scene, soil that moves with the footing gives a core velocity of 1 and no slip, soil at rest 0
 // and none of its first row stuck to the footing, a first row sliding sideways at its edges is not stuck there,
-// and at dx = 0.005 m, where the core's edges fall on particle columns and a row, the core is still symmetric.
+// and at dx = 0.005 m, where the core's edges fall on particle columns and a row, the core is still symmetric; below a
+// bonded base (footing::Contact::bonded) the diagnostics skip the bonded row.
 #include "footing.hpp"
 
 #include <sph/io/case_file.hpp>

@@ -236,13 +236,15 @@ class Simulation {
   /// motion at the interface (the soil under a rough footing's base, which the exact rough-footing solutions
   /// assume moves with the footing). From the next step on, after each kick the bonded particles take the set's
   /// velocity (and no XSPH correction), so that they move with it; their stresses still evolve from their velocity
-  /// gradient. The set holds each of them with the force -m_i a_i, a_i the acceleration the step gave it (the SPH
-  /// sums, gravity, any external load and damping), so m_i a_i is its force on the set: with `record_force` it is
-  /// added to `force` and to the particle's `soil_reaction`. The set bears its bonded particles' weight, so that a
-  /// body resting on the soil records no force and a pushed one records what the soil around the bonded particles
-  /// resists with (its bearing pressure, not the weight of the particles it carries). The bonded particles are replaced
-  /// by each call (an empty list releases them); bonds are set by the caller, not read from case files, and not
-  /// checkpointed. Throws std::invalid_argument for a set or particle index out of range or a particle listed twice.
+  /// gradient. Each one's force on the set is m_i (v_kicked - v_set) / dt, the impulse that takes it to the set's
+  /// velocity: once it moves with the set, m_i a_i, a_i the acceleration the step gave it (the SPH sums, gravity,
+  /// any external load and damping). With `record_force` it is added to `force` and to the particle's
+  /// `soil_reaction`. The set bears its bonded particles' weight, so that a body resting on the soil records no
+  /// force and a pushed one records what the soil around the bonded particles resists with (its bearing pressure,
+  /// not the weight of the particles it carries). The bonded particles are replaced by each call (an empty list
+  /// releases them); a soil set held `fixed` keeps its bonded particles in place. Bonds are set by the caller, not
+  /// read from case files, and not checkpointed. Throws std::invalid_argument for a set or particle index out of
+  /// range, a particle listed twice or bonded to another set, or a fixed soil set.
   void bond(std::size_t boundary, std::size_t soil, std::vector<Index> particles);
   /// Advance one step. Throws SimulationError if the new state is invalid; `restore_last_good()` then
   /// puts back the state before that step, so that the caller can checkpoint it.
