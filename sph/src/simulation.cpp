@@ -1377,39 +1377,44 @@ namespace {
 
 enum class Kept { fluid, soil, boundary };
 
-/// Copies the kept fields of `p` into `b` (`save`) or back (`!save`); copy-assignment reuses the storage.
+/// Copies the kept fields of `p` into `b` (`save`) or back (`!save`), in one parallel pass over the particles: a
+/// parallel region per field cost a fork and a join each (about 3 us on 2 threads), nine per water step.
 template <int Dim, class Backup>
 void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
-  auto copy = [](const auto& from, auto& to) {  // a parallel copy (the step's other passes are parallel too)
-    to.resize(from.size());
-    for_each_particle(static_cast<Index>(from.size()),
-                      [&](Index i) { to[static_cast<std::size_t>(i)] = from[static_cast<std::size_t>(i)]; });
-  };
-  auto move = [save, &copy](auto& field, auto& kept) {
+  const auto n = static_cast<std::size_t>(p.size());
+  const bool boundary = kind == Kept::boundary, soil = kind == Kept::soil;
+  if (save) {  // resize reuses the storage once the backup has reached the set's size
+    b.x.resize(n);
+    b.rho.resize(n);
+    if (!soil) b.pressure.resize(n);  // a soil's is -tr(sigma)/3, restored below
+    if (boundary) b.vbc.resize(n);    // what the walls showed the fluid and the soil
+    if (!boundary) b.v.resize(n);
+    if (boundary || soil) b.stress.resize(n);
+    if (soil) b.plastic_strain.resize(n);
+  } else if (b.x.size() != n)
+    throw std::logic_error(fmt::format("set '{}': the backup holds {} particles, the set {}", p.name(), b.x.size(), n));
+  auto move = [save](auto& field, auto& kept, std::size_t i) {
     if (save)
-      copy(field, kept);
+      kept[i] = field[i];
     else
-      copy(kept, field);
+      field[i] = kept[i];
   };
-  move(p.x, b.x);
-  move(p.rho, b.rho);
-  if (kind != Kept::soil) move(p.pressure, b.pressure);  // a soil's is -tr(sigma)/3, restored below
-  if (kind == Kept::boundary) {                          // what the walls showed the fluid and the soil
-    move(p.vbc, b.vbc);
-    move(p.stress, b.stress);
-    return;
-  }
-  move(p.v, b.v);
-  if (kind == Kept::soil) {
-    move(p.stress, b.stress);
-    move(p.plastic_strain, b.plastic_strain);
-    if (!save) for_each_particle(p.size(), [&](Index i) { p.pressure[i] = mean_pressure(p.stress[i]); });
-  }
-  if (!save) {  // the failed step's rates may be non-finite; the next step recomputes them
-    std::fill(p.dvdt.begin(), p.dvdt.end(), Vec<Dim>::Zero());
-    std::fill(p.drhodt.begin(), p.drhodt.end(), 0.0);
-    std::fill(p.vxsph.begin(), p.vxsph.end(), Vec<Dim>::Zero());
-  }
+  for_each_particle(p.size(), [&](Index k) {
+    const auto i = static_cast<std::size_t>(k);
+    move(p.x, b.x, i);
+    move(p.rho, b.rho, i);
+    if (!soil) move(p.pressure, b.pressure, i);
+    if (boundary) move(p.vbc, b.vbc, i);
+    if (!boundary) move(p.v, b.v, i);
+    if (boundary || soil) move(p.stress, b.stress, i);
+    if (soil) move(p.plastic_strain, b.plastic_strain, i);
+    if (soil && !save) p.pressure[k] = mean_pressure(p.stress[k]);
+    if (!save && !boundary) {  // the failed step's rates may be non-finite; the next step recomputes them
+      p.dvdt[k] = Vec<Dim>::Zero();
+      p.drhodt[k] = 0.0;
+      p.vxsph[k] = Vec<Dim>::Zero();
+    }
+  });
 }
 
 }  // namespace
