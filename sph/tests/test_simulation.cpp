@@ -214,7 +214,15 @@ TEST(Simulation, NonFiniteStateStopsWithParticleFieldStepAndTime) {
   }
   sim->restore_last_good();
   EXPECT_EQ(sim->step_count(), 3);
-  EXPECT_EQ(sim->fluids()[0].particles.x[0], good[0]);
+  EXPECT_EQ(sim->fluids()[0].particles.x, good);
+}
+
+// Before any step there is no state to go back to: restoring says so instead of emptying the sets.
+TEST(Simulation, RestoringBeforeAnyStepThrows) {
+  auto sim = make();
+  const auto x = sim->fluids()[0].particles.x;
+  EXPECT_THROW(sim->restore_last_good(), std::logic_error);
+  EXPECT_EQ(sim->fluids()[0].particles.x, x);
 }
 
 // A particle that speeds up until the fixed step breaks the CFL limit stops the run, and the message names it.
