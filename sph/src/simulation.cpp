@@ -1377,37 +1377,32 @@ namespace {
 
 enum class Kept { fluid, soil, boundary };
 
-/// Copies the kept fields of `p` into `b` (`save`) or back (`!save`), in one parallel pass over the particles: a
-/// parallel region per field cost a fork and a join each (about 3 us on 2 threads), nine per water step.
+/// Copies the kept fields of `p` into `b` (`save`) or back (`!save`), in one parallel pass over the particles.
 template <int Dim, class Backup>
 void transfer(ParticleSet<Dim>& p, Backup& b, Kept kind, bool save) {
   const auto n = static_cast<std::size_t>(p.size());
   const bool boundary = kind == Kept::boundary, soil = kind == Kept::soil;
-  if (save) {  // resize reuses the storage once the backup has reached the set's size
-    b.x.resize(n);
-    b.rho.resize(n);
-    if (!soil) b.pressure.resize(n);  // a soil's is -tr(sigma)/3, restored below
-    if (boundary) b.vbc.resize(n);    // what the walls showed the fluid and the soil
-    if (!boundary) b.v.resize(n);
-    if (boundary || soil) b.stress.resize(n);
-    if (soil) b.plastic_strain.resize(n);
-  } else if (b.x.size() != n)
-    throw std::logic_error(fmt::format("set '{}': the backup holds {} particles, the set {}", p.name(), b.x.size(), n));
-  auto move = [save](auto& field, auto& kept, std::size_t i) {
-    if (save)
-      kept[i] = field[i];
-    else
-      field[i] = kept[i];
+  auto for_each_kept = [&](auto&& fn) {  // fn(field, kept) for each field this kind keeps
+    fn(p.x, b.x);
+    fn(p.rho, b.rho);
+    if (!soil) fn(p.pressure, b.pressure);  // a soil's is -tr(sigma)/3, restored below
+    if (boundary) fn(p.vbc, b.vbc);         // what the walls showed the fluid and the soil
+    if (!boundary) fn(p.v, b.v);
+    if (boundary || soil) fn(p.stress, b.stress);
+    if (soil) fn(p.plastic_strain, b.plastic_strain);
   };
+  if (save)  // resize reuses the storage once the backup has reached the set's size
+    for_each_kept([n](const auto&, auto& kept) { kept.resize(n); });
+  else if (b.x.size() != n)
+    throw std::logic_error(fmt::format("set '{}': the backup holds {} particles, the set {}", p.name(), b.x.size(), n));
   for_each_particle(p.size(), [&](Index k) {
     const auto i = static_cast<std::size_t>(k);
-    move(p.x, b.x, i);
-    move(p.rho, b.rho, i);
-    if (!soil) move(p.pressure, b.pressure, i);
-    if (boundary) move(p.vbc, b.vbc, i);
-    if (!boundary) move(p.v, b.v, i);
-    if (boundary || soil) move(p.stress, b.stress, i);
-    if (soil) move(p.plastic_strain, b.plastic_strain, i);
+    for_each_kept([save, i](auto& field, auto& kept) {
+      if (save)
+        kept[i] = field[i];
+      else
+        field[i] = kept[i];
+    });
     if (soil && !save) p.pressure[k] = mean_pressure(p.stress[k]);
     if (!save && !boundary) {  // the failed step's rates may be non-finite; the next step recomputes them
       p.dvdt[k] = Vec<Dim>::Zero();
