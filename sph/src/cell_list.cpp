@@ -185,7 +185,7 @@ struct WriteSink {
 /// compare the lists with a brute-force search on random points and on lattices on the cells' edges.
 template <int Dim>
 template <class Sink>
-Sink CellList<Dim>::scan(const Vec<Dim>& xi, Sink sink) const {
+inline Sink CellList<Dim>::scan(const Vec<Dim>& xi, Sink sink) const {
   // The sink is a local copy and the coordinate arrays are local pointers, so that the loop keeps them in
   // registers: through a reference, the count lived in memory, reloaded and stored after every block's store
   // (which may alias anything), and that chain took 15 % of the scan's time.

@@ -617,18 +617,58 @@ void Simulation<Dim>::boundary_from_fluid() {
 
 namespace {
 
-/// Force per unit mass of i from neighbour j of a soil set: paper Eq. 11 with the artificial viscosity
-/// inside the sum. `v_av` is v_i - v_j (against a wall: soil_wall_velocity).
+/// Force per unit mass of i from neighbour j of a soil set (paper Eq. 11 with the artificial viscosity inside the
+/// sum), given the pair's kernel factor F = (dW/dr)/r, 1 / (rho_i rho_j) and Pi_ij (`accumulate_soil_forces`
+/// computes them eight pairs at a time).
+template <int Dim>
+[[gnu::always_inline]] inline Vec<Dim> soil_force(const Vec<Dim>& xij, Real mj, const Tensor3& si, const Tensor3& sj,
+                                                  Real F, Real inv_rr, Real Pi) {
+  const Vec<Dim> gradW = xij * F;
+  const Mat<Dim> sum = (si + sj).template topLeftCorner<Dim, Dim>();
+  return mj * ((sum * gradW) * inv_rr - Pi * gradW);
+}
+
+/// The same, computing the pair's scalars: `v_av` is v_i - v_j (against a wall: soil_wall_velocity).
 template <int Dim, class K>
 [[gnu::always_inline]] inline Vec<Dim> soil_force(const K& W, const Vec<Dim>& xij, Real mj, Real rhoi, Real rhoj,
                                                   const Tensor3& si, const Tensor3& sj, const Vec<Dim>& v_av,
                                                   Real c_mean, const ArtificialViscosity_Monaghan1992& av) {
   const Real r2 = xij.squaredNorm();
-  const Vec<Dim> gradW = xij * W.dWdr_over_r(std::sqrt(r2));
-  const Real Pi = av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj));
-  const Mat<Dim> sum = (si + sj).template topLeftCorner<Dim, Dim>();
   // One division for the pair: Eigen divides a matrix by a scalar element by element (Dim^2 divisions).
-  return mj * ((sum * gradW) * (1.0 / (rhoi * rhoj)) - Pi * gradW);
+  return soil_force<Dim>(xij, mj, si, sj, W.dWdr_over_r(std::sqrt(r2)), 1.0 / (rhoi * rhoj),
+                         av(v_av.dot(xij), r2, c_mean, 0.5 * (rhoi + rhoj)));
+}
+
+/// The scalars of soil_force for a pair, computed for eight pairs at a time by `accumulate_soil_forces`: the kernel's
+/// (dW/dr)/r, 1 / (rho_i rho_j) and the artificial viscosity Pi_ij (the pair's divisions and its square root).
+struct SoilPairScalars {
+  Real F, inv_rr, Pi;
+};
+
+/// acc after `pair(j, s, acc)` for each neighbour j of soil particle i (set p) in soil set q, `nl`'s row of i, in row
+/// order, with s the pair's SoilPairScalars (the same arithmetic as soil_force's, computed eight pairs at a time by
+/// `accumulate_over_row`). Periodic: the domain has a periodic axis.
+template <int Dim, bool Periodic, class K, class Acc, class Pair>
+[[gnu::always_inline]] inline Acc accumulate_soil_forces(const K& W, const Domain<Dim>& domain, const NeighborList& nl,
+                                                         const ParticleSet<Dim>& p, Index i, const ParticleSet<Dim>& q,
+                                                         Real c_mean, const ArtificialViscosity_Monaghan1992& av,
+                                                         Acc acc, Pair&& pair) {
+  const PairGeometry<Dim, Periodic> geometry(domain, p, i, q);
+  const Real* R = q.rho.data();
+  const Real rhoi = p.rho[i];
+  return accumulate_over_row<3>(
+      nl, i, acc,
+      [=](Index j, Real* out) {
+        std::array<Real, Dim> x, v;
+        Real r2, vx;
+        geometry(j, x, v, r2, vx);
+        out[0] = W.dWdr_over_r(std::sqrt(r2));
+        out[pair_block] = 1.0 / (rhoi * R[j]);
+        out[2 * pair_block] = av(vx, r2, c_mean, 0.5 * (rhoi + R[j]));
+      },
+      [&](Index j, const Real* t, Acc& sum) {
+        pair(j, SoilPairScalars{t[0], t[pair_block], t[2 * pair_block]}, sum);
+      });
 }
 
 }  // namespace
@@ -1037,16 +1077,19 @@ void Simulation<Dim>::soil_forces() {
               // Artificial stress acts between particles of one set (the set's own parameters).
               const bool artificial = s == a && F.artificial_stress.enabled();
               const auto& R = F.artificial_stress_term;
-              for_each_neighbor(nl, i, [&](Index j) {
+              auto pair = [&](Index j, const SoilPairScalars& t, Vec<Dim>& sum) {
                 const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
-                acc += soil_force<Dim>(W, xij, q.mass[j], p.rho[i], q.rho[j], p.stress[i], q.stress[j], p.v[i] - q.v[j],
-                                       c_mean, av);
+                sum += soil_force<Dim>(xij, q.mass[j], p.stress[i], q.stress[j], t.F, t.inv_rr, t.Pi);
                 if (artificial) {
                   const Real r = xij.norm();
                   const Real fn = F.artificial_stress.pair_factor(W.W(r));
-                  acc += (q.mass[j] * fn) *
+                  sum += (q.mass[j] * fn) *
                          ((R[static_cast<std::size_t>(i)] + R[static_cast<std::size_t>(j)]) * (xij * W.dWdr_over_r(r)));
                 }
+              };
+              with_flag(domain_.any_periodic(), [&](auto periodic) {
+                acc = accumulate_soil_forces<Dim, decltype(periodic)::value>(W, domain_, nl, p, i, q, c_mean, av, acc,
+                                                                             pair);
               });
             }
             for (std::size_t b = 0; b < boundaries_.size(); ++b) {
@@ -1109,6 +1152,20 @@ Vec<Dim> Simulation<Dim>::pore_water_force(std::size_t a, Index i, const K& W) {
   return drag - ((1.0 - n) / p.rho[i]) * grad_p;
 }
 
+namespace {
+
+/// The sums over a soil particle's neighbours that soil_rates takes: drho/dt, the velocity gradient L, the gradient
+/// correction's matrix M and the XSPH sum.
+template <int Dim>
+struct RateSums {
+  Real drho = 0.0;
+  Mat<Dim> L = Mat<Dim>::Zero();
+  Mat<Dim> M = Mat<Dim>::Zero();
+  Vec<Dim> dvx = Vec<Dim>::Zero();
+};
+
+}  // namespace
+
 template <int Dim>
 void Simulation<Dim>::soil_rates() {
   const Real dt = dt_;
@@ -1129,30 +1186,51 @@ void Simulation<Dim>::soil_rates() {
           auto& p = F.particles;
           const bool xsph = F.xsph > 0.0;
           // The kernel-gradient correction as a compile-time switch, so that the plain loop carries none of it.
-          auto rates = [&](auto corrected_gradient) {
+          auto rates = [&](auto corrected_gradient, auto xsph_t) {
             constexpr bool corrected = decltype(corrected_gradient)::value;
+            constexpr bool with_xsph = decltype(xsph_t)::value;
             for_each_particle(p.size(), [&](Index i) {
-              Real drho = 0.0;
-              Mat<Dim> L = Mat<Dim>::Zero();  // L_ab = dv_a / dx_b
-              Mat<Dim> M = Mat<Dim>::Zero();  // the correction's sum_j V_j (x_j - x_i) (x) grad W_ij
-              Vec<Dim> dvx = Vec<Dim>::Zero();
+              RateSums<Dim> sums;
+              Real& drho = sums.drho;
+              Mat<Dim>& L = sums.L;  // L_ab = dv_a / dx_b
+              Mat<Dim>& M = sums.M;  // the correction's sum_j V_j (x_j - x_i) (x) grad W_ij
+              Vec<Dim>& dvx = sums.dvx;
               const Vec<Dim>& vi = p.v[i];
               for (std::size_t s = 0; s < soils_.size(); ++s) {
                 const auto& q = soils_[s].particles;
                 const Real* V = soil_volume_[s].data();
-                const auto& nl = ss_[a][s];
-                for_each_neighbor(nl, i, [&](Index j) {
+                auto pair = [&](Index j, const Real* t, RateSums<Dim>& sum) {
                   const Vec<Dim> xij = domain_.displacement(p.x[i], q.x[j]);
-                  const Real r = xij.norm();
-                  const Vec<Dim> gradW = xij * W.dWdr_over_r(r);
+                  const Vec<Dim> gradW = xij * t[0];
                   const Vec<Dim> vij = vi - q.v[j];
-                  drho += q.mass[j] * vij.dot(gradW);
+                  sum.drho += q.mass[j] * vij.dot(gradW);
                   // noalias: the outer product goes straight into L. Assuming aliasing, Eigen builds it in a
                   // temporary on the stack, stored as two 16-byte halves and read back as one 32-byte load: a
                   // failed store forward on every pair (measured: a tenth of the soil step).
-                  L.noalias() -= V[j] * vij * gradW.transpose();
-                  if constexpr (corrected) M.noalias() -= V[j] * xij * gradW.transpose();
-                  if (xsph) dvx -= (q.mass[j] / (0.5 * (p.rho[i] + q.rho[j])) * W.W(r)) * vij;
+                  sum.L.noalias() -= V[j] * vij * gradW.transpose();
+                  if constexpr (corrected) sum.M.noalias() -= V[j] * xij * gradW.transpose();
+                  if constexpr (with_xsph) sum.dvx -= t[pair_block] * vij;
+                };
+                const Real* Mj = q.mass.data();
+                const Real* Rj = q.rho.data();
+                const Real rhoi = p.rho[i];
+                // The pair's (dW/dr)/r and XSPH weight m_j W_ij / rho_ij, eight pairs at a time.
+                with_flag(domain_.any_periodic(), [&](auto periodic) {
+                  const PairGeometry<Dim, decltype(periodic)::value> geometry(domain_, p, i, q);
+                  sums = accumulate_over_row < with_xsph
+                             ? 2
+                             : 1 > (
+                                       ss_[a][s], i, sums,
+                                       [=](Index j, Real* out) {
+                                         std::array<Real, Dim> x, v;
+                                         Real r2, vx;
+                                         geometry(j, x, v, r2, vx);
+                                         const Real r = std::sqrt(r2);
+                                         out[0] = W.dWdr_over_r(r);
+                                         if constexpr (with_xsph)
+                                           out[pair_block] = Mj[j] / (0.5 * (rhoi + Rj[j])) * W.W(r);
+                                       },
+                                       pair);
                 });
               }
               for (std::size_t b = 0; b < boundaries_.size(); ++b) {
@@ -1203,10 +1281,8 @@ void Simulation<Dim>::soil_rates() {
               p.pressure[i] = mean_pressure(p.stress[i]);
             });
           };
-          if (F.corrected_gradient)
-            rates(std::true_type{});
-          else
-            rates(std::false_type{});
+          with_flag(F.corrected_gradient,
+                    [&](auto corrected) { with_flag(xsph, [&](auto with_xsph) { rates(corrected, with_xsph); }); });
         }
       },
       kernel_);

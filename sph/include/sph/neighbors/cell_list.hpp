@@ -42,8 +42,11 @@ class CellList {
 
  private:
   std::array<Index, Dim> cell_coords(const Vec<Dim>& x) const;
+  // Inlined into the build's loop over the queries, so that the sink stays in registers from one query to the next:
+  // passed and returned by value through an out-of-line call, it went through the stack, and reading it back
+  // whole after the callee had written it field by field stalled the loop (a failed store forward per query).
   template <class Sink>
-  [[nodiscard]] Sink scan(const Vec<Dim>& xi, Sink sink) const;
+  [[nodiscard, gnu::always_inline]] inline Sink scan(const Vec<Dim>& xi, Sink sink) const;
 
   Domain<Dim> domain_;
   Real radius_;

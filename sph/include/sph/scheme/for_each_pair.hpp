@@ -45,19 +45,40 @@ template <class Fn>
 /// or a 3-D one (about 57); longer rows take several.
 inline constexpr Index pair_block = 64;
 
-/// acc[a] += t_a(j), a < N, for each neighbour j of particle i, in row order, with the terms computed eight neighbours
-/// at a time (SIMD lanes, their fields gathered). `term(j, out)` writes component a of its term to out[a * pair_block]
-/// and must be plain scalar arithmetic (no Eigen expressions, no calls that cannot be inlined, no aggregate it
-/// returns or builds from its result: g++ 12 then leaves the loop scalar), capturing by value what it reads.
-/// The terms of a block go to a buffer and are then added one by one in row order, so the sum is the sum the
-/// scalar loop `for_each_neighbor` takes (a term itself may differ from the scalar one in the last bit, where the
-/// compiler fuses a multiply and an add differently). What it gains: the scalar pair loops are bound by the
-/// divider's and the square root's throughput (several divisions per pair), and the lanes divide several pairs at
-/// once (benchmarks/README.md, "Vectorised pair terms").
-template <int N, class Term>
-[[gnu::flatten]] inline void add_over_row(const NeighborList& nl, Index i, Real* acc, Term term) {
+/// For each neighbour j of particle i, in row order, `pair(j, t, acc)` with the N reals t[a * pair_block] (a < N)
+/// that `term(j, out)` computed for j, the terms computed eight neighbours at a time (SIMD lanes, their fields
+/// gathered); returns acc after the last pair. The divisions and square roots of a pair go to the lanes, and the
+/// rest of the pair (tensor algebra, branches) stays scalar in `pair`, which adds to acc. `term` writes component a
+/// to out[a * pair_block] and must be plain scalar arithmetic (no Eigen expressions, no calls that cannot be inlined,
+/// no aggregate it returns or builds from its result: g++ 12 then leaves the loop scalar), capturing by value what it
+/// reads. A term may differ from the scalar one in the last bit where the compiler fuses a multiply and an add
+/// differently; a square root or a division is correctly rounded in a lane as in scalar code.
+/// acc is passed by value and returned, not captured: a sum captured by reference stays in memory, stored and
+/// reloaded on every pair (measured: the soil's force loop then waited on that store for a sixth of its samples).
+template <int N, class Acc, class Term, class Pair>
+[[gnu::flatten]] inline Acc accumulate_over_row(const NeighborList& nl, Index i, Acc acc, Term term, Pair&& pair) {
   alignas(64) Real buf[N * pair_block];  // component a of the k-th term at a * pair_block + k: one array, so that
                                          // out[a * pair_block] stays inside it
+  const Index* row = nl.row(i);
+  const Index m = nl.num_neighbors(i);
+  for (Index k0 = 0; k0 < m; k0 += pair_block) {
+    const Index n = std::min(pair_block, m - k0);
+    const Index* block = row + k0;
+#pragma omp simd simdlen(8)
+    for (Index k = 0; k < n; ++k) term(block[k], buf + k);
+    for (Index k = 0; k < n; ++k) pair(block[k], static_cast<const Real*>(buf + k), acc);
+  }
+  return acc;
+}
+
+/// acc[a] += t_a(j), a < N, for each neighbour j of particle i, in row order, with the terms computed eight neighbours
+/// at a time (`term` as in `accumulate_over_row`). The terms of a block go to a buffer and are then added one by one in
+/// row order, so the sum is the sum the scalar loop `for_each_neighbor` takes. What it gains: the scalar pair loops are
+/// bound by the divider's and the square root's throughput (several divisions per pair), and the lanes divide several
+/// pairs at once (benchmarks/README.md, "Vectorised pair terms").
+template <int N, class Term>
+[[gnu::flatten]] inline void add_over_row(const NeighborList& nl, Index i, Real* acc, Term term) {
+  alignas(64) Real buf[N * pair_block];  // as in accumulate_over_row
   const Index* row = nl.row(i);
   const Index m = nl.num_neighbors(i);
   for (Index k0 = 0; k0 < m; k0 += pair_block) {
