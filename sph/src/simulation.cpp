@@ -1061,6 +1061,7 @@ void Simulation<Dim>::soil_forces() {
         F.external_acceleration.size() != static_cast<std::size_t>(F.particles.size()))
       throw std::logic_error(fmt::format("soil set '{}': external_acceleration has {} entries for {} particles",
                                          F.particles.name(), F.external_acceleration.size(), F.particles.size()));
+  soil_force_split_.resize(soils_.size());
   std::visit(
       [&](const auto& W) {
         for (std::size_t a = 0; a < soils_.size(); ++a) {
@@ -1068,7 +1069,7 @@ void Simulation<Dim>::soil_forces() {
           auto& p = F.particles;
           const ArtificialViscosity_Monaghan1992 av{F.alpha, F.beta, h_};
           const Real ci = F.sound_speed();
-          for_each_particle(p.size(), [&](Index i) {
+          soil_force_split_[a].for_each(p.size(), [&](Index i) {
             Vec<Dim> acc = gravity_;
             for (std::size_t s = 0; s < soils_.size(); ++s) {
               const auto& q = soils_[s].particles;
@@ -1172,6 +1173,7 @@ void Simulation<Dim>::soil_rates() {
   // The volumes m_j / rho_j of the velocity gradient, once per particle instead of once per pair (the same
   // division, so the same numbers).
   soil_volume_.resize(soils_.size());
+  soil_rate_split_.resize(soils_.size());
   for (std::size_t s = 0; s < soils_.size(); ++s) {
     const auto& q = soils_[s].particles;
     auto& V = soil_volume_[s];
@@ -1189,7 +1191,7 @@ void Simulation<Dim>::soil_rates() {
           auto rates = [&](auto corrected_gradient, auto xsph_t) {
             constexpr bool corrected = decltype(corrected_gradient)::value;
             constexpr bool with_xsph = decltype(xsph_t)::value;
-            for_each_particle(p.size(), [&](Index i) {
+            soil_rate_split_[a].for_each(p.size(), [&](Index i) {
               RateSums<Dim> sums;
               Real& drho = sums.drho;
               Mat<Dim>& L = sums.L;  // L_ab = dv_a / dx_b

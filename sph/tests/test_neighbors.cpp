@@ -478,4 +478,77 @@ TEST(AddOverRow, AddsEveryTermInRowOrderAcrossBlocks) {
   }
 }
 
+// accumulate_over_row hands each neighbour's lane-computed terms to the scalar pair function in row order, with the
+// accumulator it returns at the end, across blocks: the same sum as the plain loop, term for term.
+TEST(AccumulateOverRow, PassesEveryNeighbourInRowOrderWithItsTerms) {
+  const std::vector<Index> lengths = {0, 1, sph::pair_block, sph::pair_block + 1, 2 * sph::pair_block + 5};
+  std::vector<Index> offsets = {0}, ids;
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<Index> pick(0, 99);
+  for (const Index m : lengths) {
+    for (Index k = 0; k < m; ++k) ids.push_back(pick(gen));
+    offsets.push_back(static_cast<Index>(ids.size()));
+  }
+  const NeighborList nl(offsets, ids);
+  std::vector<Real> value(100);
+  std::uniform_real_distribution<Real> u(1.0, 2.0);
+  for (auto& x : value) x = u(gen);
+  const Real* v = value.data();
+  for (Index i = 0; i < nl.size(); ++i) {
+    struct Sums {
+      Real a = 0.25;
+      std::vector<Index> seen;
+    };
+    const Sums got = sph::accumulate_over_row<2>(
+        nl, i, Sums{},
+        [=](Index j, Real* out) {
+          out[0] = std::sqrt(v[j]);
+          out[sph::pair_block] = 1.0 / v[j];
+        },
+        [&](Index j, const Real* t, Sums& sum) {
+          sum.a += t[0] * t[sph::pair_block];
+          sum.seen.push_back(j);
+        });
+    Real expect = 0.25;
+    std::vector<Index> row;
+    for (Index k = 0; k < nl.num_neighbors(i); ++k) {
+      const Index j = nl.neighbor(i, k);
+      expect += std::sqrt(v[j]) * (1.0 / v[j]);
+      row.push_back(j);
+    }
+    EXPECT_EQ(got.seen, row) << "row of " << nl.num_neighbors(i);
+    EXPECT_EQ(got.a, expect) << "row of " << nl.num_neighbors(i);
+  }
+}
+
+// AdaptiveSplit gives every index to exactly one thread whatever the cost along the range, and its split stays a
+// partition of [0, 1] in which every thread keeps a share, while it follows a cost that is twenty times higher in
+// the first tenth of the range. (Where the split settles depends on timing, which a test does not assert.)
+TEST(AdaptiveSplit, VisitsEveryIndexOnceAndKeepsAPartition) {
+  sph::AdaptiveSplit split;
+  const Index n = 20000;
+  std::vector<int> visits(static_cast<std::size_t>(n));
+  std::vector<Real> sink(static_cast<std::size_t>(n));
+  for (int round = 0; round < 8; ++round) {
+    std::fill(visits.begin(), visits.end(), 0);
+    split.for_each(n, [&](Index i) {
+      ++visits[static_cast<std::size_t>(i)];
+      Real x = 1.0 + 1e-3 * static_cast<Real>(i);
+      for (int k = 0; k < (i < n / 10 ? 200 : 10); ++k) x = std::sqrt(x + 1.0);
+      sink[static_cast<std::size_t>(i)] = x;
+    });
+    EXPECT_EQ(std::count(visits.begin(), visits.end(), 1), n) << "round " << round;
+    const auto& b = split.bounds();
+    if (b.empty()) continue;  // one thread: no split
+    EXPECT_EQ(b.front(), 0.0);
+    EXPECT_EQ(b.back(), 1.0);
+    const double least = 0.5 / static_cast<double>(b.size() - 1) / 1.5;  // half an equal share, after normalising
+    for (std::size_t t = 0; t + 1 < b.size(); ++t) EXPECT_GT(b[t + 1] - b[t], least) << "thread " << t;
+  }
+  // Fewer indices than the parallel threshold run in order on the calling thread.
+  std::vector<Index> order;
+  split.for_each(5, [&](Index i) { order.push_back(i); });
+  EXPECT_EQ(order, (std::vector<Index>{0, 1, 2, 3, 4}));
+}
+
 }  // namespace

@@ -9,6 +9,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace sph {
 
@@ -106,6 +111,81 @@ void for_each_particle(Index n, Fn&& fn) {
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (Index i = 0; i < n; ++i) fn(i);
 }
+
+/// A split of [0, n) into one contiguous range per thread that follows the measured cost: after each loop the ranges
+/// move so that each thread's count is proportional to the speed it had on its range (half way there per loop, so
+/// that one noisy measurement does not swing the split). For the loops whose cost per particle varies along the set:
+/// in the soil's, the first half of a column (its base, the walls' neighbours, more plastic points) cost one thread
+/// 12-31 % more than the other's half, and the other waited. Contiguous ranges keep each thread on roughly the
+/// particles that the plain static loops give it, so the data stays in its cache from one phase to the next (chunks
+/// dealt round-robin balanced the threads but made the soil's rate loop a third slower: half of what it read had
+/// just been written by the other core). Each i is computed whole by one thread, so the results do not depend on the
+/// split or on the number of threads.
+class AdaptiveSplit {
+ public:
+  template <class Fn>
+  void for_each(Index n, Fn&& fn) {
+#ifdef _OPENMP
+    const int team = omp_get_max_threads();
+    if (n < parallel_threshold || team == 1 || omp_in_parallel()) {
+      for (Index i = 0; i < n; ++i) fn(i);
+      return;
+    }
+    if (bounds_.size() != static_cast<std::size_t>(team) + 1) {
+      bounds_.resize(static_cast<std::size_t>(team) + 1);
+      for (int t = 0; t <= team; ++t) bounds_[static_cast<std::size_t>(t)] = static_cast<double>(t) / team;
+    }
+    std::vector<double> seconds(static_cast<std::size_t>(team), 0.0);
+    std::vector<Index> first(static_cast<std::size_t>(team) + 1);
+    for (int t = 0; t <= team; ++t)
+      first[static_cast<std::size_t>(t)] = static_cast<Index>(std::lround(bounds_[static_cast<std::size_t>(t)] * n));
+    bool whole_team = true;
+#pragma omp parallel num_threads(team)
+    {
+      const int t = omp_get_thread_num();
+      if (omp_get_num_threads() != team) {  // fewer threads than asked: an equal static split, no measurement
+#pragma omp single
+        whole_team = false;
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) fn(i);
+      } else {
+        const double start = omp_get_wtime();
+        for (Index i = first[static_cast<std::size_t>(t)]; i < first[static_cast<std::size_t>(t) + 1]; ++i) fn(i);
+        seconds[static_cast<std::size_t>(t)] = omp_get_wtime() - start;
+      }
+    }
+    if (whole_team) rebalance(first, seconds);
+#else
+    for (Index i = 0; i < n; ++i) fn(i);
+#endif
+  }
+
+  /// The fraction of [0, n) before thread t's range (t = 0 ... team).
+  const std::vector<double>& bounds() const { return bounds_; }
+
+ private:
+  void rebalance(const std::vector<Index>& first, const std::vector<double>& seconds) {
+    const std::size_t team = seconds.size();
+    std::vector<double> speed(team), share(team);
+    double total_speed = 0.0;
+    for (std::size_t t = 0; t < team; ++t) {
+      const auto count = static_cast<double>(first[t + 1] - first[t]);
+      if (!(seconds[t] > 0.0) || count == 0.0) return;  // nothing measured: keep the split
+      speed[t] = count / seconds[t];
+      total_speed += speed[t];
+    }
+    // Half way to the counts proportional to the speeds; every thread keeps at least half an equal share.
+    double total_share = 0.0;
+    for (std::size_t t = 0; t < team; ++t) {
+      share[t] = std::max(0.5 / static_cast<double>(team), 0.5 * (bounds_[t + 1] - bounds_[t] + speed[t] / total_speed));
+      total_share += share[t];
+    }
+    for (std::size_t t = 0; t < team; ++t) bounds_[t + 1] = bounds_[t] + share[t] / total_share;
+    bounds_[team] = 1.0;
+  }
+
+  std::vector<double> bounds_;
+};
 
 /// The largest `fn(i)` over i in [0, n) (0 for n = 0; fn >= 0), parallel. A maximum does not depend on the order
 /// in which it is taken, so the result is the same on any number of threads. NaN values are ignored (callers that

@@ -38,6 +38,7 @@
 #include <sph/neighbors/neighbor_list.hpp>
 #include <sph/physics/artificial_stress.hpp>
 #include <sph/physics/artificial_viscosity.hpp>
+#include <sph/scheme/for_each_pair.hpp>
 #include <sph/physics/density_diffusion.hpp>
 #include <sph/physics/seepage.hpp>
 
@@ -350,6 +351,9 @@ class Simulation {
   void transfer_backup(bool save);  ///< the kept fields into the backup (save) or back
 
   std::vector<std::vector<Real>> soil_volume_;  ///< m / rho of each soil particle (scratch of soil_rates)
+  /// The threads' ranges of each soil set in soil_forces and soil_rates (AdaptiveSplit: the cost per particle varies
+  /// along a set); not state: the results do not depend on them.
+  std::vector<AdaptiveSplit> soil_force_split_, soil_rate_split_;
   // Cell lists of each set, rebinned at every build.
   std::vector<CellList<Dim>> fluid_cells_, soil_cells_, boundary_cells_;
   // Under small-deformation kinematics no particle moves, so the lists are built once: every set's positions at
