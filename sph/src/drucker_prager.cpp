@@ -190,8 +190,116 @@ Tensor3 DruckerPrager::update_return_mapping(const Tensor3& stress, const Tensor
   return out;
 }
 
+namespace {
+
+/// The four components a plane (2-D) stress or strain can have: xx, yy, zz and xy = yx.
+struct Plane {
+  Real xx, yy, zz, xy;
+};
+
+Real trace(const Plane& a) { return a.xx + a.yy + a.zz; }
+
+Plane deviator(const Plane& a) {
+  const Real m = trace(a) / 3.0;
+  return {a.xx - m, a.yy - m, a.zz - m, a.xy};
+}
+
+/// a : b, the xy component counted twice (xy and yx).
+Real double_dot(const Plane& a, const Plane& b) { return a.xx * b.xx + a.yy * b.yy + a.zz * b.zz + 2.0 * a.xy * b.xy; }
+
+Plane operator+(const Plane& a, const Plane& b) { return {a.xx + b.xx, a.yy + b.yy, a.zz + b.zz, a.xy + b.xy}; }
+Plane operator-(const Plane& a, const Plane& b) { return {a.xx - b.xx, a.yy - b.yy, a.zz - b.zz, a.xy - b.xy}; }
+Plane operator*(Real c, const Plane& a) { return {c * a.xx, c * a.yy, c * a.zz, c * a.xy}; }
+Plane isotropic(Real c) { return {c, c, c, 0.0}; }
+
+Tensor3 to_tensor(const Plane& a) {
+  Tensor3 t;
+  t << a.xx, a.xy, 0.0, a.xy, a.yy, 0.0, 0.0, 0.0, a.zz;
+  return t;
+}
+
+/// Whether the tensors are those of a plane state (xz, yz, zx, zy zero; the stress and the strain rate symmetric
+/// in xy; no zz strain rate; the spin's only components xy = -yx).
+bool is_plane(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin) {
+  auto out_of_plane_zero = [](const Tensor3& t) {
+    return t(0, 2) == 0.0 && t(1, 2) == 0.0 && t(2, 0) == 0.0 && t(2, 1) == 0.0;
+  };
+  return out_of_plane_zero(stress) && out_of_plane_zero(strain_rate) && out_of_plane_zero(spin) &&
+         stress(0, 1) == stress(1, 0) && strain_rate(0, 1) == strain_rate(1, 0) && strain_rate(2, 2) == 0.0 &&
+         spin(0, 0) == 0.0 && spin(1, 1) == 0.0 && spin(2, 2) == 0.0 && spin(1, 0) == -spin(0, 1);
+}
+
+}  // namespace
+
 Tensor3 DruckerPrager::update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
                               DpState& state) const {
+  if (params_.stress_update == DpStressUpdate::bui2008 && is_plane(stress, strain_rate, spin))
+    return update_plane(stress, strain_rate, spin(0, 1), dt, state);
+  return update_general(stress, strain_rate, spin, dt, state);
+}
+
+// The steps of update_general below on the four components of a plane state, written out (a 2-D soil step spent a
+// quarter of its time in the 3 x 3 form). The spin's Jaumann terms, sigma w^T + w sigma with w_xy = -w_yx = w:
+// 2 w sigma_xy on xx, -2 w sigma_xy on yy, w (sigma_yy - sigma_xx) on xy.
+Tensor3 DruckerPrager::update_plane(const Tensor3& stress, const Tensor3& strain_rate, Real w, Real dt,
+                                    DpState& state) const {
+  const Real K = moduli_.K;
+  const Real G = moduli_.G;
+  const Plane sigma{stress(0, 0), stress(1, 1), stress(2, 2), stress(0, 1)};
+  const Plane eps{strain_rate(0, 0), strain_rate(1, 1), 0.0, strain_rate(0, 1)};
+  const Real i1 = trace(sigma);
+  const Plane s = deviator(sigma);
+  const Real sqrt_j2 = std::sqrt(0.5 * double_dot(s, s));
+
+  const Plane jaumann{2.0 * w * sigma.xy, -2.0 * w * sigma.xy, 0.0, w * (sigma.yy - sigma.xx)};
+  Plane rate = (2.0 * G) * deviator(eps) + isotropic(K * trace(eps)) + jaumann;
+
+  Real lambda_dot = 0.0;
+  const Real f = sqrt_j2 + alpha_phi_ * i1 - k_c_;
+  if (sqrt_j2 > 0.0 && f >= -kOnSurface * (k_c_ + alpha_phi_ * std::abs(i1) + sqrt_j2)) {
+    const Real l = (3.0 * alpha_phi_ * K * trace(eps) + (G / sqrt_j2) * double_dot(s, eps)) /
+                   (9.0 * alpha_phi_ * alpha_psi_ * K + G);
+    if (l > 0.0) {
+      lambda_dot = l;
+      rate = rate - l * (isotropic(3.0 * K * alpha_psi_) + (G / sqrt_j2) * s);
+    }
+  }
+  const Plane trial = sigma + dt * rate;
+
+  // return_to_surface on the plane components.
+  Plane out = trial;
+  {
+    Real t1 = trace(trial);
+    Plane ts = deviator(trial);
+    const Real t_sqrt_j2 = std::sqrt(0.5 * double_dot(ts, ts));
+    if (t_sqrt_j2 + alpha_phi_ * t1 - k_c_ > 0.0) {
+      if (params_.tension_cracking && alpha_phi_ > 0.0 && -alpha_phi_ * t1 + k_c_ < 0.0) t1 = k_c_ / alpha_phi_;
+      const Real radius = std::max(Real{0}, -alpha_phi_ * t1 + k_c_);
+      if (radius < t_sqrt_j2) ts = (radius / t_sqrt_j2) * ts;
+      out = ts + isotropic(t1 / 3.0);
+    }
+  }
+
+  Plane d_eps_p{0.0, 0.0, 0.0, 0.0};
+  if (lambda_dot > 0.0) d_eps_p = (dt * lambda_dot) * (isotropic(alpha_psi_) + (1.0 / (2.0 * sqrt_j2)) * s);
+  const Plane correction = out - trial;
+  const bool returned = correction.xx != 0.0 || correction.yy != 0.0 || correction.zz != 0.0 || correction.xy != 0.0;
+  if (returned)  // minus the elastic strain of the correction, C^-1 : correction
+    d_eps_p = d_eps_p - ((1.0 / (2.0 * G)) * deviator(correction) + isotropic(trace(correction) / (9.0 * K)));
+
+  state.lambda_dot = lambda_dot;
+  state.plastic = lambda_dot > 0.0 || returned;
+  if (state.plastic) {
+    state.yielded = true;
+    const Plane de = deviator(d_eps_p);
+    state.plastic_shear_strain += std::sqrt(2.0 * double_dot(de, de));
+    state.plastic_volumetric_strain += trace(d_eps_p);
+  }
+  return to_tensor(out);
+}
+
+Tensor3 DruckerPrager::update_general(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
+                                      DpState& state) const {
   if (params_.stress_update == DpStressUpdate::return_mapping)
     return update_return_mapping(stress, strain_rate, spin, dt, state);
   const Real K = moduli_.K;

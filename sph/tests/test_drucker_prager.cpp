@@ -428,6 +428,66 @@ TEST(DruckerPrager, RotationOfAYieldedPointIsObjective) {
 }
 
 // (f) Invalid parameters throw, naming the parameter and its value.
+// The plane form of the update (the stress, strain rate and spin of a 2-D simulation) takes the steps of the
+// general 3 x 3 form on its four components: the same stress and the same state to rounding, in every regime a step
+// can be in (inside the cone, on it and loading or unloading, beyond it, beyond the apex with and without tension
+// cracking), for every fit and with dilatancy. A state that is not plane (an xz component) takes the general form.
+TEST(DruckerPrager, PlaneUpdateMatchesTheGeneralOne) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  auto plane = [](Tensor3 t) {
+    t(0, 2) = t(2, 0) = t(1, 2) = t(2, 1) = 0.0;
+    return t;
+  };
+  int plastic = 0, cases = 0;
+  for (const DpFit fit : kFits)
+    for (const bool cracking : {true, false})
+      for (const Real psi : {0.0, 10.0}) {
+        auto params = soil(30.0, 20e3, psi, fit);
+        params.tension_cracking = cracking;
+        const DruckerPrager dp(params);
+        for (int k = 0; k < 200; ++k) {
+          // I1 from well inside compression to beyond the apex; sqrt(J2) from zero to beyond the cone.
+          const Real i1 = dp.apex_i1() * (1.5 - 6.0 * (0.5 + 0.5 * u(rng)));
+          const Real radius = std::max(Real{0}, dp.k_c() - dp.alpha_phi() * i1);
+          const Real r = (k % 4 == 0 ? 1.0 : 1.3 * (0.5 + 0.5 * u(rng))) * (radius > 0 ? radius : 1e4);
+          Tensor3 stress = plane(stress_with(rng, i1, r));
+          if (k % 4 == 0) stress = dp.return_to_surface(stress);  // exactly on the cone
+          Tensor3 rate = plane(random_symmetric(rng, 1e-2));
+          rate(2, 2) = 0.0;
+          const Tensor3 spin = plane(random_skew(rng, 1e-2));
+          const Real dt = 1e-3;
+          DpState a, b;
+          const Tensor3 fast = dp.update(stress, rate, spin, dt, a);
+          const Tensor3 general = dp.update_general(stress, rate, spin, dt, b);
+          const Real scale = 1.0 + stress.norm();
+          EXPECT_LT((fast - general).norm(), 1e-12 * scale) << "case " << k;
+          EXPECT_EQ(fast(0, 2), 0.0);
+          EXPECT_EQ(fast(1, 2), 0.0);
+          EXPECT_EQ(fast(0, 1), fast(1, 0));
+          EXPECT_EQ(a.plastic, b.plastic) << "case " << k;
+          EXPECT_EQ(a.yielded, b.yielded) << "case " << k;
+          EXPECT_NEAR(a.lambda_dot, b.lambda_dot, 1e-12 * (1.0 + std::abs(b.lambda_dot))) << "case " << k;
+          EXPECT_NEAR(a.plastic_shear_strain, b.plastic_shear_strain, 1e-12 * (1.0 + b.plastic_shear_strain));
+          EXPECT_NEAR(a.plastic_volumetric_strain, b.plastic_volumetric_strain,
+                      1e-12 * (1.0 + std::abs(b.plastic_volumetric_strain)));
+          plastic += b.plastic;
+          ++cases;
+        }
+      }
+  // The sample reaches the plastic branches (13 % of it), not only the elastic one.
+  EXPECT_GT(plastic, cases / 10);
+  EXPECT_LT(plastic, cases);
+  // Not plane: an xz stress component takes the general form, which keeps it.
+  const DruckerPrager dp(soil());
+  Tensor3 stress = -100e3 * kI;
+  stress(0, 2) = stress(2, 0) = 5e3;
+  DpState a, b;
+  const Tensor3 rate = plane(random_symmetric(rng, 1e-2));
+  EXPECT_EQ(dp.update(stress, rate, Tensor3::Zero(), 1e-3, a),
+            dp.update_general(stress, rate, Tensor3::Zero(), 1e-3, b));
+}
+
 TEST(DruckerPrager, InvalidParametersAreRejected) {
   auto with = [](auto edit) {
     auto p = soil();

@@ -164,7 +164,14 @@ class DruckerPrager {
 
   /// One explicit step: the stress rate above (elastic predictor, plastic corrector, Jaumann terms) times
   /// dt, then the return to the surface; updates `state`. Pure otherwise (const, no I/O, no globals).
+  /// A plane state (the stress, strain rate and spin of a 2-D simulation: no xz, yz components, no zz strain rate)
+  /// takes the same steps on its four stress components (`update_general` on the whole tensors gives the same
+  /// result to rounding; unit-tested).
   Tensor3 update(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt, DpState& state) const;
+
+  /// `update` on the whole 3 x 3 tensors, whatever their form.
+  Tensor3 update_general(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
+                         DpState& state) const;
 
   /// The closest-point return of a trial stress (see the header). dgamma (>= 0, 0 when f* <= 0) is the cone
   /// return's multiplier f* / (G + 9 K alpha_phi alpha_psi), also on an apex return (where it is not the apex's
@@ -173,6 +180,7 @@ class DruckerPrager {
   Tensor3 closest_point_return(const Tensor3& trial, Real& dgamma) const;
 
  private:
+  Tensor3 update_plane(const Tensor3& stress, const Tensor3& strain_rate, Real spin_xy, Real dt, DpState& state) const;
   Tensor3 update_return_mapping(const Tensor3& stress, const Tensor3& strain_rate, const Tensor3& spin, Real dt,
                                 DpState& state) const;
 
