@@ -1219,20 +1219,18 @@ void Simulation<Dim>::soil_rates() {
                 // The pair's (dW/dr)/r and XSPH weight m_j W_ij / rho_ij, eight pairs at a time.
                 with_flag(domain_.any_periodic(), [&](auto periodic) {
                   const PairGeometry<Dim, decltype(periodic)::value> geometry(domain_, p, i, q);
-                  sums = accumulate_over_row < with_xsph
-                             ? 2
-                             : 1 > (
-                                       ss_[a][s], i, sums,
-                                       [=](Index j, Real* out) {
-                                         std::array<Real, Dim> x, v;
-                                         Real r2, vx;
-                                         geometry(j, x, v, r2, vx);
-                                         const Real r = std::sqrt(r2);
-                                         out[0] = W.dWdr_over_r(r);
-                                         if constexpr (with_xsph)
-                                           out[pair_block] = Mj[j] / (0.5 * (rhoi + Rj[j])) * W.W(r);
-                                       },
-                                       pair);
+                  constexpr int terms = with_xsph ? 2 : 1;
+                  sums = accumulate_over_row<terms>(
+                      ss_[a][s], i, sums,
+                      [=](Index j, Real* out) {
+                        std::array<Real, Dim> x, v;
+                        Real r2, vx;
+                        geometry(j, x, v, r2, vx);
+                        const Real r = std::sqrt(r2);
+                        out[0] = W.dWdr_over_r(r);
+                        if constexpr (with_xsph) out[pair_block] = Mj[j] / (0.5 * (rhoi + Rj[j])) * W.W(r);
+                      },
+                      pair);
                 });
               }
               for (std::size_t b = 0; b < boundaries_.size(); ++b) {

@@ -444,20 +444,25 @@ TEST(Neighbors, RebuildingAListInPlaceGivesTheFreshListOnOneAndTwoThreads) {
 
 namespace {
 
+// A list with rows of the given lengths, of random ids in [0, 100).
+NeighborList rows_of(const std::vector<Index>& lengths, std::mt19937& gen) {
+  std::vector<Index> offsets = {0}, ids;
+  std::uniform_int_distribution<Index> pick(0, 99);
+  for (const Index m : lengths) {
+    for (Index k = 0; k < m; ++k) ids.push_back(pick(gen));
+    offsets.push_back(static_cast<Index>(ids.size()));
+  }
+  return NeighborList(offsets, ids);
+}
+
 // add_over_row evaluates a row's terms in blocks of pair_block, several lanes at a time, and must still add them to
 // the accumulator one by one in row order, component by component, for rows shorter, as long as and longer than a
 // block. Terms of very different sizes make the order visible: 1e16 + 1 - 1e16 is 0 in one order and 1 in another.
 TEST(AddOverRow, AddsEveryTermInRowOrderAcrossBlocks) {
   const std::vector<Index> lengths = {
       0, 1, 7, sph::pair_block - 1, sph::pair_block, sph::pair_block + 1, 2 * sph::pair_block + 5};
-  std::vector<Index> offsets = {0}, ids;
   std::mt19937 gen(7);
-  std::uniform_int_distribution<Index> pick(0, 99);
-  for (const Index m : lengths) {
-    for (Index k = 0; k < m; ++k) ids.push_back(pick(gen));
-    offsets.push_back(static_cast<Index>(ids.size()));
-  }
-  const NeighborList nl(offsets, ids);
+  const NeighborList nl = rows_of(lengths, gen);
   std::vector<Real> value(100);
   std::uniform_real_distribution<Real> u(-1.0, 1.0);
   for (Index j = 0; j < 100; ++j) value[static_cast<std::size_t>(j)] = u(gen) * (j % 3 == 0 ? 1e16 : 1.0);
@@ -482,14 +487,8 @@ TEST(AddOverRow, AddsEveryTermInRowOrderAcrossBlocks) {
 // accumulator it returns at the end, across blocks: the same sum as the plain loop, term for term.
 TEST(AccumulateOverRow, PassesEveryNeighbourInRowOrderWithItsTerms) {
   const std::vector<Index> lengths = {0, 1, sph::pair_block, sph::pair_block + 1, 2 * sph::pair_block + 5};
-  std::vector<Index> offsets = {0}, ids;
   std::mt19937 gen(11);
-  std::uniform_int_distribution<Index> pick(0, 99);
-  for (const Index m : lengths) {
-    for (Index k = 0; k < m; ++k) ids.push_back(pick(gen));
-    offsets.push_back(static_cast<Index>(ids.size()));
-  }
-  const NeighborList nl(offsets, ids);
+  const NeighborList nl = rows_of(lengths, gen);
   std::vector<Real> value(100);
   std::uniform_real_distribution<Real> u(1.0, 2.0);
   for (auto& x : value) x = u(gen);

@@ -46,8 +46,8 @@ template <class Fn>
   for (Index k = 0; k < m; ++k) fn(row[k]);
 }
 
-/// Neighbours evaluated at a time by `add_over_row`: one block covers a 2-D row (about 21 neighbours at h = 1.2 dx)
-/// or a 3-D one (about 57); longer rows take several.
+/// Neighbours evaluated at a time by `accumulate_over_row` and `add_over_row`: one block covers a 2-D row (about 21
+/// neighbours at h = 1.2 dx) or a 3-D one (about 57); longer rows take several.
 inline constexpr Index pair_block = 64;
 
 /// For each neighbour j of particle i, in row order, `pair(j, t, acc)` with the N reals t[a * pair_block] (a < N)
@@ -83,7 +83,9 @@ template <int N, class Acc, class Term, class Pair>
 /// pairs at once (benchmarks/README.md, "Vectorised pair terms").
 template <int N, class Term>
 [[gnu::flatten]] inline void add_over_row(const NeighborList& nl, Index i, Real* acc, Term term) {
-  alignas(64) Real buf[N * pair_block];  // as in accumulate_over_row
+  // The block loop of accumulate_over_row, written out again: expressed through it (the sum as a std::array passed
+  // by value, or a pointer captured by the pair function), the water step was 6-9 % slower (2026-12-25).
+  alignas(64) Real buf[N * pair_block];
   const Index* row = nl.row(i);
   const Index m = nl.num_neighbors(i);
   for (Index k0 = 0; k0 < m; k0 += pair_block) {
@@ -177,7 +179,8 @@ class AdaptiveSplit {
     // Half way to the counts proportional to the speeds; every thread keeps at least half an equal share.
     double total_share = 0.0;
     for (std::size_t t = 0; t < team; ++t) {
-      share[t] = std::max(0.5 / static_cast<double>(team), 0.5 * (bounds_[t + 1] - bounds_[t] + speed[t] / total_speed));
+      share[t] =
+          std::max(0.5 / static_cast<double>(team), 0.5 * (bounds_[t + 1] - bounds_[t] + speed[t] / total_speed));
       total_share += share[t];
     }
     for (std::size_t t = 0; t < team; ++t) bounds_[t + 1] = bounds_[t] + share[t] / total_share;
